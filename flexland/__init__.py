@@ -1,0 +1,2 @@
+"""flexland: landing-impact dynamics of flexible multibody systems."""
+__version__ = "0.1.0"

@@ -1,0 +1,77 @@
+"""Common exudyn solve: settings from the case, divergence detection, sensor read-back."""
+from __future__ import annotations
+
+import math
+import time
+
+import exudyn as exu
+import numpy as np
+
+from flexland.errors import SimulationDiverged
+
+
+def make_settings(sim, progress: bool = False, newton_modified: bool = True):
+    """SimulationSettings for ``sim`` (a case's [simulation] section)."""
+    s = exu.SimulationSettings()
+    n_steps = int(round(sim.end_time_s / sim.step_s))
+    s.timeIntegration.numberOfSteps = n_steps
+    s.timeIntegration.endTime = sim.end_time_s
+    s.timeIntegration.verboseMode = 0
+    s.solutionSettings.writeSolutionToFile = False
+    s.solutionSettings.sensorsWritePeriod = sim.output_step_s
+    s.solutionSettings.writeInitialValues = True
+    s.displayComputationTime = False
+    s.displayStatistics = False
+    if sim.solver == "trapezoidal":
+        s.timeIntegration.generalizedAlpha.spectralRadius = 1.0
+    else:
+        s.timeIntegration.generalizedAlpha.spectralRadius = 0.9
+    s.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
+    s.timeIntegration.newton.useModifiedNewton = newton_modified
+    s.timeIntegration.newton.relativeTolerance = 1e-10
+    s.timeIntegration.newton.absoluteTolerance = 1e-8
+    s.timeIntegration.newton.maxIterations = 25
+    s.timeIntegration.adaptiveStep = False
+    s.timeIntegration.stepInformation = 0
+    s.linearSolverType = exu.LinearSolverType.EXUdense
+    if progress:
+        s.timeIntegration.verboseMode = 1
+    return s
+
+
+def solve(mbs, sim, settings, likely_cause: str) -> dict:
+    """Run the dynamic solve; raise SimulationDiverged with time and cause on failure."""
+    solver_type = (exu.DynamicSolverType.RK44 if sim.solver == "rk4"
+                   else exu.DynamicSolverType.GeneralizedAlpha)
+    t0 = time.perf_counter()
+    ok = True
+    message = ""
+    try:
+        ok = mbs.SolveDynamic(settings, solverType=solver_type, showHints=False)
+    except Exception as exc:  # exudyn raises on Newton failure / NaN
+        ok, message = False, str(exc).strip().splitlines()[-1] if str(exc).strip() else repr(exc)
+    wall = time.perf_counter() - t0
+    t_reached = float(mbs.systemData.GetTime())
+    if not ok:
+        raise SimulationDiverged(
+            f"stopped at t = {t_reached:.6g} s of {sim.end_time_s:g} s; {likely_cause}"
+            + (f" (solver: {message})" if message else ""))
+    return {"wall_time_s": wall, "t_end_s": t_reached}
+
+
+def sensor_values(mbs, sensor) -> tuple[np.ndarray, np.ndarray]:
+    data = np.asarray(mbs.GetSensorStoredData(sensor))
+    return data[:, 0], data[:, 1:]
+
+
+def check_finite(name: str, t: np.ndarray, values: np.ndarray, limit: float, cause: str) -> None:
+    """Raise SimulationDiverged at the first sample that is non-finite or beyond ``limit``."""
+    bad = ~np.isfinite(values) | (np.abs(values) > limit)
+    if np.any(bad):
+        i = int(np.argmax(bad))
+        raise SimulationDiverged(
+            f"{name} = {values[i]:.3g} at t = {t[i]:.6g} s exceeds {limit:g}; {cause}")
+
+
+def is_finite_number(x: float) -> bool:
+    return isinstance(x, float) and math.isfinite(x)
