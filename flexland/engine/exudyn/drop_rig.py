@@ -20,7 +20,7 @@ DIVERGENCE_HINT = ("likely cause: a stiffness or step size out of range (end sto
 def _add_mass(mbs, mass_kg: float, v0: float, gravity: float):
     node = mbs.AddNode(ei.Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
                                  initialVelocities=[v0]))
-    mbs.AddObject(ei.ObjectMass1D(nodeNumber=node, physicsMass=mass_kg))
+    mbs.AddObject(ei.ObjectMass1D(nodeNumber=node, mass=mass_kg))
     marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
     mbs.AddLoad(ei.LoadCoordinate(markerNumber=marker, load=mass_kg * gravity))
     return node, marker
@@ -89,7 +89,7 @@ def simulate_drop_rig(case: drop_rig.DropRigCase, progress: bool = False) -> Res
     x3, v3 = (states("structure")[1:] if "structure" in sensors else (x1, v1))
     runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
     chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
-    meta = {"engine": "exudyn", "exudyn_version": exu.GetVersionString(), "model": "rigid",
+    meta = {"engine": "exudyn", "exudyn_version": exu.config.Version(), "model": "rigid",
             "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
             "solver": case.simulation.solver, **info}
     del keep

@@ -17,11 +17,11 @@ def make_settings(sim, progress: bool = False, newton_modified: bool = True):
     s.timeIntegration.numberOfSteps = n_steps
     s.timeIntegration.endTime = sim.end_time_s
     s.timeIntegration.verboseMode = 0
-    s.solutionSettings.writeSolutionToFile = False
-    s.solutionSettings.sensorsWritePeriod = sim.output_step_s
-    s.solutionSettings.writeInitialValues = True
-    s.displayComputationTime = False
-    s.displayStatistics = False
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = sim.output_step_s
+    s.solution.file.writeInitialValues = True
+    s.show.computationTime = False
+    s.show.statistics = False
     if sim.solver == "trapezoidal":
         s.timeIntegration.generalizedAlpha.spectralRadius = 1.0
     else:
@@ -33,7 +33,7 @@ def make_settings(sim, progress: bool = False, newton_modified: bool = True):
     s.timeIntegration.newton.maxIterations = 25
     s.timeIntegration.adaptiveStep = False
     s.timeIntegration.stepInformation = 0
-    s.linearSolverType = exu.LinearSolverType.EXUdense
+    s.linearSolver.solverType = exu.LinearSolverType.EXUdense
     if progress:
         s.timeIntegration.verboseMode = 1
     return s
@@ -46,10 +46,13 @@ def solve(mbs, sim, settings, likely_cause: str) -> dict:
     t0 = time.perf_counter()
     ok = True
     message = ""
+    exu.config.printToConsole = False  # exudyn prints failure banners; we raise one line
     try:
         ok = mbs.SolveDynamic(settings, solverType=solver_type, showHints=False)
     except Exception as exc:  # exudyn raises on Newton failure / NaN
         ok, message = False, str(exc).strip().splitlines()[-1] if str(exc).strip() else repr(exc)
+    finally:
+        exu.config.printToConsole = True
     wall = time.perf_counter() - t0
     t_reached = float(mbs.systemData.GetTime())
     if not ok:
