@@ -1,0 +1,253 @@
+"""ReducedBody -> exudyn ``ObjectFFRFreducedOrder``, with cheap interface markers.
+
+Public API
+----------
+``add_flexible_body(mbs, body, ...) -> FlexibleBodyHandle``
+    Adds the rigid-body (frame) node, the modal node and the FFRF object, modal damping,
+    gravity (exactly once, via ``LoadMassProportional``) and one ``MarkerSuperElementRigid``
+    per named interface. By default (``basis="restricted"``) exudyn only sees a mode basis
+    restricted to 4 virtual nodes per interface plus requested output nodes, while all FFRF
+    inertia invariants come from the full FE mass matrix: per-step cost is independent of the
+    mesh size. ``basis="full"`` hands exudyn every FE node (verification / visualisation).
+``FlexibleBodyHandle.marker(name)`` / ``.position_marker(name)``
+    marker numbers (rigid / position) at an interface, usable by joints, connectors, loads.
+``add_node_position_marker(mbs, handle, fe_node)``
+    ``MarkerSuperElementPosition`` at an FE node (must be listed in ``output_node_indices``
+    in restricted mode).
+``flexible_state(mbs, handle)``
+    modal coordinates, frame pose/velocity and centre of mass of the body (current state).
+``configure_implicit_solver(settings, ...)``
+    generalized-alpha + modified Newton settings that keep Newton iterations per step low.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+from exudyn.rigidBodyUtilities import GetRigidBodyNode
+
+from flexland.engine.exudyn.ffrf_invariants import (
+    FFRFInvariants,
+    RestrictedBasis,
+    compute_invariants,
+    fixed_frame_frequencies_hz,
+    full_basis,
+    modal_damping_matrix,
+    restricted_basis,
+)
+from flexland.fem.reduced_body import ReducedBody
+
+_NODE_TYPES = {
+    "euler_parameters": exu.NodeType.RotationEulerParameters,
+    "rotation_vector": exu.NodeType.RotationRotationVector,
+    "tait_bryan": exu.NodeType.RotationRxyz,
+}
+
+
+@dataclass(frozen=True)
+class PreparedFlexibleBody:
+    """Everything derived from a ReducedBody that does not depend on mbs (cache it per body)."""
+
+    body_name: str
+    invariants: FFRFInvariants
+    basis: RestrictedBasis
+    damping_reduced: np.ndarray | None
+    fixed_frame_frequencies_hz: np.ndarray
+    basis_kind: str
+
+
+def prepare_flexible_body(body: ReducedBody, *, damping_ratio=0.0, basis: str = "restricted",
+                          output_node_indices=(), interface_names=None) -> PreparedFlexibleBody:
+    """Compute invariants, the (restricted) basis and the modal damping matrix once."""
+    if basis not in ("restricted", "full"):
+        raise ValueError(f"basis must be 'restricted' or 'full', got {basis!r}")
+    names = [i.name for i in body.interfaces] if interface_names is None else list(interface_names)
+    interfaces = [body.interface(n) for n in names]
+    inv = compute_invariants(body.nodes_m, body.mass_matrix, body.stiffness_matrix, body.mode_basis)
+    if basis == "restricted":
+        rb = restricted_basis(body.nodes_m, body.mode_basis, interfaces, output_node_indices)
+    else:
+        rb = full_basis(body.nodes_m, body.mode_basis, interfaces)
+    zeta = np.asarray(damping_ratio, dtype=float)
+    if np.any(zeta < 0):
+        raise ValueError("damping_ratio must be >= 0")
+    damp = modal_damping_matrix(inv.mass_reduced, inv.stiffness_reduced, zeta) if np.any(zeta > 0) else None
+    freqs = fixed_frame_frequencies_hz(inv.mass_reduced, inv.stiffness_reduced)
+    return PreparedFlexibleBody(body.name, inv, rb, damp, freqs, basis)
+
+
+@dataclass(frozen=True)
+class FlexibleBodyHandle:
+    object_number: int
+    rigid_node: int
+    modal_node: int
+    n_modes: int
+    interface_markers: dict[str, int]
+    interface_position_markers: dict[str, int]
+    prepared: PreparedFlexibleBody
+    gravity_load: int | None = None
+    extra: dict = field(default_factory=dict)
+
+    def marker(self, interface: str) -> int:
+        """MarkerSuperElementRigid (position + orientation) of an interface."""
+        try:
+            return self.interface_markers[interface]
+        except KeyError:
+            raise KeyError(f"no marker for interface {interface!r}; have {sorted(self.interface_markers)}") from None
+
+    def position_marker(self, interface: str) -> int:
+        """MarkerSuperElementPosition at the interface reference point."""
+        try:
+            return self.interface_position_markers[interface]
+        except KeyError:
+            raise KeyError(f"no marker for interface {interface!r}; have {sorted(self.interface_position_markers)}") from None
+
+
+def add_flexible_body(
+    mbs,
+    body: ReducedBody | PreparedFlexibleBody,
+    *,
+    position_m=(0.0, 0.0, 0.0),
+    rotation_matrix=None,
+    velocity_m_s=(0.0, 0.0, 0.0),
+    angular_velocity_rad_s=(0.0, 0.0, 0.0),
+    damping_ratio=0.0,
+    gravity_m_s2=(0.0, 0.0, 0.0),
+    interface_names=None,
+    basis: str = "restricted",
+    output_node_indices=(),
+    rotation_parameters: str = "euler_parameters",
+    name: str = "",
+    color=(0.2, 0.6, 0.9, 1.0),
+    source_body: ReducedBody | None = None,
+) -> FlexibleBodyHandle:
+    """Add a Craig-Bampton body as ``ObjectFFRFreducedOrder``.
+
+    position_m / rotation_matrix: pose of the part frame (= floating frame; the frame follows the
+    first interface of the Craig-Bampton basis). velocity_m_s / angular_velocity_rad_s: initial
+    velocity of the frame origin and angular velocity, both global. damping_ratio: modal damping
+    ratio (scalar or per reduced mode, lowest first) of the frame-fixed reduced modes.
+    gravity_m_s2: applied once through a mass-proportional load. A ``PreparedFlexibleBody`` may be
+    passed instead of the ReducedBody to reuse invariants (then damping/basis/output/interface
+    arguments must match the prepared ones; they are taken from it)."""
+    if isinstance(body, PreparedFlexibleBody):
+        prep = body
+    else:
+        prep = prepare_flexible_body(body, damping_ratio=damping_ratio, basis=basis,
+                                     output_node_indices=output_node_indices, interface_names=interface_names)
+    if rotation_parameters not in _NODE_TYPES:
+        raise ValueError(f"rotation_parameters must be one of {sorted(_NODE_TYPES)}")
+    inv, rb = prep.invariants, prep.basis
+    n_modes = inv.mass_reduced.shape[0]
+    rot = np.eye(3) if rotation_matrix is None else np.asarray(rotation_matrix, dtype=float)
+    node_item = GetRigidBodyNode(nodeType=_NODE_TYPES[rotation_parameters], position=list(position_m),
+                                 velocity=list(velocity_m_s), rotationMatrix=rot,
+                                 angularVelocity=list(angular_velocity_rad_s))
+    if name:
+        node_item.name = "NodeRigidBody:" + name
+    n_rigid = mbs.AddNode(node_item)
+    n_modal = mbs.AddNode(eii.NodeGenericODE2(name=("NodeGeneric:" + name) if name else "",
+                                              numberOfODE2Coordinates=n_modes,
+                                              referenceCoordinates=[0.0] * n_modes,
+                                              initialCoordinates=[0.0] * n_modes,
+                                              initialCoordinates_t=[0.0] * n_modes))
+
+    def container(a):
+        mc = exu.MatrixContainer()
+        mc.SetWithDenseMatrix(np.ascontiguousarray(a), useDenseMatrix=True)
+        return mc
+
+    damping_mc = container(prep.damping_reduced) if prep.damping_reduced is not None else []
+    obj = mbs.AddObject(eii.ObjectFFRFreducedOrder(
+        name=name,
+        nodeNumbers=[n_rigid, n_modal],
+        massMatrixReduced=container(inv.mass_reduced),
+        stiffnessMatrixReduced=container(inv.stiffness_reduced),
+        dampingMatrixReduced=damping_mc,
+        modeBasis=np.ascontiguousarray(rb.mode_basis),
+        referencePositions=np.ascontiguousarray(rb.reference_positions_m.ravel()),
+        mass=inv.mass_kg,
+        inertia=inv.inertia_ref_kg_m2,
+        centerOfMass=inv.center_of_mass_m,
+        mPsiTildePsi=inv.mPsiTildePsi,
+        mPsiTildePsiTilde=inv.mPsiTildePsiTilde,
+        mPhitTPsi=inv.mPhitTPsi,
+        mPhitTPsiTilde=inv.mPhitTPsiTilde,
+        mXRefTildePsi=inv.mXRefTildePsi,
+        mXRefTildePsiTilde=inv.mXRefTildePsiTilde,
+        computeFFRFterms=True,
+        visualization=eii.VObjectFFRFreducedOrder(show=False, color=list(color)),
+    ))
+
+    gravity_load = None
+    g = np.asarray(gravity_m_s2, dtype=float)
+    if np.any(g != 0.0):
+        m_body = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=obj))
+        gravity_load = mbs.AddLoad(eii.LoadMassProportional(markerNumber=m_body, loadVector=list(g)))
+
+    markers, pos_markers = {}, {}
+    for itf_name, local_nodes in rb.interface_nodes.items():
+        w = rb.interface_weights[itf_name]
+        markers[itf_name] = mbs.AddMarker(eii.MarkerSuperElementRigid(
+            bodyNumber=obj, meshNodeNumbers=[int(i) for i in local_nodes], weightingFactors=list(w),
+            useAlternativeApproach=True, rotationsExponentialMap=2,
+            visualization=eii.VMarkerSuperElementRigid(show=False)))
+        pos_markers[itf_name] = mbs.AddMarker(eii.MarkerSuperElementPosition(
+            bodyNumber=obj, meshNodeNumbers=[int(i) for i in local_nodes], weightingFactors=list(w),
+            visualization=eii.VMarkerSuperElementPosition(show=False)))
+    return FlexibleBodyHandle(obj, n_rigid, n_modal, n_modes, markers, pos_markers, prep, gravity_load)
+
+
+def add_node_position_marker(mbs, handle: FlexibleBodyHandle, fe_node: int) -> int:
+    """MarkerSuperElementPosition at one FE node of the body."""
+    local = handle.prepared.basis.output_nodes.get(int(fe_node))
+    if local is None:
+        raise KeyError(f"FE node {fe_node} is not in the body's basis; pass it in output_node_indices")
+    return mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=handle.object_number, meshNodeNumbers=[local],
+                                                        weightingFactors=[1.0],
+                                                        visualization=eii.VMarkerSuperElementPosition(show=False)))
+
+
+def flexible_state(mbs, handle: FlexibleBodyHandle) -> dict:
+    """Current modal coordinates/velocities, frame pose and velocities, and the centre of mass."""
+    q = np.asarray(mbs.GetNodeOutput(handle.modal_node, exu.OutputVariableType.Coordinates))
+    q_t = np.asarray(mbs.GetNodeOutput(handle.modal_node, exu.OutputVariableType.Coordinates_t))
+    pos = np.asarray(mbs.GetNodeOutput(handle.rigid_node, exu.OutputVariableType.Position))
+    vel = np.asarray(mbs.GetNodeOutput(handle.rigid_node, exu.OutputVariableType.Velocity))
+    A = np.asarray(mbs.GetNodeOutput(handle.rigid_node, exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
+    omega_local = np.asarray(mbs.GetNodeOutput(handle.rigid_node, exu.OutputVariableType.AngularVelocityLocal))
+    inv = handle.prepared.invariants
+    c_local = inv.center_of_mass_m + inv.mPhitTPsi @ q / inv.mass_kg
+    c_local_t = inv.mPhitTPsi @ q_t / inv.mass_kg
+    com = pos + A @ c_local
+    com_vel = vel + A @ (np.cross(omega_local, c_local) + c_local_t)
+    return {"q": q, "q_t": q_t, "frame_position_m": pos, "frame_velocity_m_s": vel, "rotation_matrix": A,
+            "angular_velocity_local_rad_s": omega_local, "center_of_mass_m": com,
+            "center_of_mass_velocity_m_s": com_vel, "momentum_kg_m_s": inv.mass_kg * com_vel}
+
+
+def configure_implicit_solver(settings, *, end_time_s: float, step_size_s: float, spectral_radius: float = 0.8,
+                              relative_tolerance: float = 1e-8, absolute_tolerance: float = 1e-10,
+                              modified_newton: bool = True, jacobian_update_per_step: bool = False,
+                              write_solution: bool = False, sensors_every_s: float | None = None) -> None:
+    """Generalized-alpha with (by default) modified Newton keeping the Jacobian across steps.
+
+    For FFRF bodies with moderately nonlinear contact this gives ~1-2 Newton iterations per step;
+    the Jacobian is only recomputed when the contraction fails (exudyn's modified-Newton restart)."""
+    ti = settings.timeIntegration
+    ti.endTime = float(end_time_s)
+    ti.numberOfSteps = max(1, int(round(end_time_s / step_size_s)))
+    ti.generalizedAlpha.spectralRadius = float(spectral_radius)
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ti.newton.useModifiedNewton = bool(modified_newton)
+    ti.newton.modifiedNewtonJacUpdatePerStep = bool(jacobian_update_per_step)
+    ti.newton.relativeTolerance = float(relative_tolerance)
+    ti.newton.absoluteTolerance = float(absolute_tolerance)
+    ti.verboseMode = 0
+    settings.show.computationTime = False
+    settings.show.statistics = False
+    settings.solution.file.write = bool(write_solution)
+    settings.solution.sensors.writePeriod = float(sensors_every_s if sensors_every_s else step_size_s)
+    settings.linearSolver.solverType = exu.LinearSolverType.EXUdense

@@ -1,0 +1,203 @@
+"""FFRF inertia invariants and mesh-independent mode bases, in plain numpy (no exudyn import).
+
+``ObjectFFRFreducedOrder`` needs (Zwoelfer & Gerstmayr 2021 notation, exudyn argument names)
+the reduced mass/stiffness/damping matrices, the rigid-body terms (mass, inertia w.r.t. the
+frame origin, centre of mass) and six mode-coupling matrices (mPsiTildePsi, ...). Once these
+are given, the C++ object never touches the mode basis in its equations of motion; the basis
+is only used by markers, sensors and graphics. So we compute all invariants once from the FULL
+FE mass matrix and hand exudyn a *restricted* basis that holds only the rows it needs:
+
+* per interface: 4 virtual nodes (a regular tetrahedron around the interface reference point)
+  that carry the interface's least-squares rigid motion (t, theta) per mode. With equal weights
+  their weighted centroid is the reference point and their weighted rotation is exactly the one
+  ``MarkerSuperElementRigid`` computes from the full node set (the marker's formulas are the
+  weighted least-squares rigid fit), so marker kinematics are unchanged to round-off while the
+  per-iteration cost no longer grows with the number of interface nodes;
+* optional output nodes (FE node indices) copied verbatim, for sensors and position markers.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+# Regular tetrahedron vertex directions (unit length, centroid at the origin).
+_TETRA = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]]) / np.sqrt(3.0)
+
+
+def skew_stack(v: np.ndarray) -> np.ndarray:
+    """exudyn's ComputeSkewMatrix, vectorised.
+
+    v (3n,) -> (3n, 3) with node block skew(v_i); v (3n, m) -> (3n, 3m) with block column j = that of v[:, j].
+    """
+    vec = v.ndim == 1
+    V = v[:, None] if vec else v
+    n3, m = V.shape
+    n = n3 // 3
+    X = V.reshape(n, 3, m)
+    out = np.zeros((n, 3, m, 3))
+    x, y, z = X[:, 0, :], X[:, 1, :], X[:, 2, :]
+    out[:, 0, :, 1], out[:, 0, :, 2] = -z, y
+    out[:, 1, :, 0], out[:, 1, :, 2] = z, -x
+    out[:, 2, :, 0], out[:, 2, :, 1] = -y, x
+    out = out.reshape(n3, 3 * m)
+    return out
+
+
+def _sum_nodes(Y: np.ndarray) -> np.ndarray:
+    """Phit^T Y for Y (3n, c): sum over nodes of the 3-row blocks -> (3, c)."""
+    return Y.reshape(-1, 3, Y.shape[1]).sum(axis=0)
+
+
+@dataclass(frozen=True)
+class FFRFInvariants:
+    """Everything ``ObjectFFRFreducedOrder`` needs besides the mode basis rows."""
+
+    mass_reduced: np.ndarray  # (m, m)
+    stiffness_reduced: np.ndarray  # (m, m)
+    mass_kg: float
+    inertia_ref_kg_m2: np.ndarray  # (3, 3) w.r.t. the frame origin (exudyn 'inertia')
+    center_of_mass_m: np.ndarray  # (3,)
+    mPsiTildePsi: np.ndarray  # (3m, m)
+    mPsiTildePsiTilde: np.ndarray  # (3m, 3m)
+    mPhitTPsi: np.ndarray  # (3, m)
+    mPhitTPsiTilde: np.ndarray  # (3, 3m)
+    mXRefTildePsi: np.ndarray  # (3, m)
+    mXRefTildePsiTilde: np.ndarray  # (3, 3m)
+
+
+def compute_invariants(nodes_m: np.ndarray, mass: sp.spmatrix, stiffness: sp.spmatrix, psi: np.ndarray) -> FFRFInvariants:
+    """FFRF invariants from the full FE matrices (same definitions as exudyn's
+    ObjectFFRFreducedOrderInterface, without its O(n^2) dense helper matrices)."""
+    M = sp.csr_matrix(mass)
+    x_ref = np.asarray(nodes_m, dtype=float).ravel()
+    m_psi = M @ psi  # (3n, m)
+    psi_t = skew_stack(psi)  # (3n, 3m)
+    m_psi_t = M @ psi_t  # (3n, 3m)
+    x_t = skew_stack(x_ref)  # (3n, 3)
+    m_x_t = M @ x_t
+    m_x = M @ x_ref
+    e_x = np.tile([1.0, 0.0, 0.0], len(x_ref) // 3)
+    total = float(e_x @ (M @ e_x))
+    mr = psi.T @ m_psi
+    kr = psi.T @ (sp.csr_matrix(stiffness) @ psi)
+    return FFRFInvariants(
+        mass_reduced=0.5 * (mr + mr.T),
+        stiffness_reduced=0.5 * (kr + kr.T),
+        mass_kg=total,
+        inertia_ref_kg_m2=x_t.T @ m_x_t,
+        center_of_mass_m=m_x.reshape(-1, 3).sum(axis=0) / total,
+        mPsiTildePsi=psi_t.T @ m_psi,
+        mPsiTildePsiTilde=psi_t.T @ m_psi_t,
+        mPhitTPsi=_sum_nodes(m_psi),
+        mPhitTPsiTilde=_sum_nodes(m_psi_t),
+        mXRefTildePsi=x_t.T @ m_psi,
+        mXRefTildePsiTilde=x_t.T @ m_psi_t,
+    )
+
+
+def modal_damping_matrix(mass_reduced: np.ndarray, stiffness_reduced: np.ndarray, damping_ratio) -> np.ndarray:
+    """D = M Phi diag(2 zeta_i omega_i) Phi^T M on the reduced (frame-fixed) matrices.
+
+    Phi are the mass-normalised eigenvectors of (K, M); every reduced mode i gets the damping
+    ratio zeta_i (scalar or one value per mode, lowest frequency first)."""
+    lam, phi = sla.eigh(stiffness_reduced, mass_reduced)
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
+    mphi = mass_reduced @ phi
+    D = mphi @ np.diag(2.0 * zeta * omega) @ mphi.T
+    return 0.5 * (D + D.T)
+
+
+def fixed_frame_frequencies_hz(mass_reduced: np.ndarray, stiffness_reduced: np.ndarray) -> np.ndarray:
+    """Eigenfrequencies of the reduced body with its floating frame held fixed (first interface clamped)."""
+    lam = sla.eigh(stiffness_reduced, mass_reduced, eigvals_only=True)
+    return np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class InterfaceRigidFit:
+    name: str
+    reference_point_m: np.ndarray  # (3,)
+    translation: np.ndarray  # (3, m): t per mode
+    rotation: np.ndarray  # (3, m): linearised rotation vector per mode (u = t + theta x r)
+    radius_m: float  # RMS distance of the interface nodes from the reference point
+    rigidity_residual: float  # max |u - (t + theta x r)| / max |u| over the interface (0 for RBE2)
+
+
+def fit_interface_rigid_motion(nodes_m: np.ndarray, psi: np.ndarray, node_idx: np.ndarray, name: str = "",
+                               weights: np.ndarray | None = None) -> InterfaceRigidFit:
+    """Weighted least-squares rigid motion of an interface node set, per mode.
+
+    Identical to what MarkerSuperElementRigid evaluates: t = sum w u, theta = W^-1 sum w r x (u - t),
+    W = -sum w skew(r)^2, with r relative to the weighted centroid."""
+    idx = np.asarray(node_idx, dtype=int)
+    w = np.full(len(idx), 1.0 / len(idx)) if weights is None else np.asarray(weights, float) / np.sum(weights)
+    p = nodes_m[idx]
+    ref = w @ p
+    r = p - ref
+    m = psi.shape[1]
+    U = psi[(3 * idx[:, None] + np.arange(3)).ravel()].reshape(len(idx), 3, m)
+    t = np.einsum("i,ijk->jk", w, U)
+    W = np.einsum("i,ij,ik->jk", w, r, r)
+    W = np.trace(W) * np.eye(3) - W  # -sum w skew(r)^2
+    rhs = np.einsum("i,ijk->jk", w, np.cross(r[:, :, None], (U - t[None]), axis=1))
+    theta = np.linalg.solve(W, rhs)
+    fit = t[None] + np.cross(theta.T[None, :, :], r[:, None, :], axis=2).transpose(0, 2, 1)
+    scale = max(np.abs(U).max(), 1e-300)
+    resid = float(np.abs(U - fit).max() / scale) if np.abs(U).max() > 0 else 0.0
+    radius = float(np.sqrt(w @ np.sum(r * r, axis=1)))
+    return InterfaceRigidFit(name, ref, t, theta, radius, resid)
+
+
+@dataclass(frozen=True)
+class RestrictedBasis:
+    """Rows of the mode basis that exudyn sees, and where markers/outputs find them."""
+
+    reference_positions_m: np.ndarray  # (k, 3)
+    mode_basis: np.ndarray  # (3k, m)
+    interface_nodes: dict[str, np.ndarray] = field(default_factory=dict)  # name -> local node numbers
+    interface_weights: dict[str, np.ndarray] = field(default_factory=dict)
+    output_nodes: dict[int, int] = field(default_factory=dict)  # FE node index -> local node number
+    rigidity_residual: dict[str, float] = field(default_factory=dict)
+
+
+def restricted_basis(nodes_m: np.ndarray, psi: np.ndarray, interfaces, output_node_indices=()) -> RestrictedBasis:
+    """Build the restricted basis: 4 virtual nodes per interface + the requested FE output nodes.
+
+    ``interfaces``: iterable of objects with ``name`` and ``node_indices`` (flexland Interface)."""
+    pos, rows = [], []
+    itf_nodes, itf_w, resid = {}, {}, {}
+    k = 0
+    for itf in interfaces:
+        fit = fit_interface_rigid_motion(nodes_m, psi, itf.node_indices, itf.name)
+        a = fit.radius_m if fit.radius_m > 0 else 1.0
+        for d in _TETRA:
+            rv = a * d
+            pos.append(fit.reference_point_m + rv)
+            rows.append(fit.translation + np.cross(fit.rotation.T, rv).T)  # t + theta x r
+        itf_nodes[itf.name] = np.arange(k, k + 4)
+        itf_w[itf.name] = np.full(4, 0.25)
+        resid[itf.name] = fit.rigidity_residual
+        k += 4
+    out = {}
+    for fe in output_node_indices:
+        fe = int(fe)
+        if fe in out:
+            continue
+        pos.append(nodes_m[fe])
+        rows.append(psi[3 * fe:3 * fe + 3])
+        out[fe] = k
+        k += 1
+    basis = np.vstack(rows) if rows else np.zeros((0, psi.shape[1]))
+    return RestrictedBasis(np.array(pos).reshape(-1, 3), basis, itf_nodes, itf_w, out, resid)
+
+
+def full_basis(nodes_m: np.ndarray, psi: np.ndarray, interfaces) -> RestrictedBasis:
+    """The unrestricted variant (all FE nodes; markers on all interface nodes), for verification."""
+    n = nodes_m.shape[0]
+    itf_nodes = {i.name: np.asarray(i.node_indices, dtype=int) for i in interfaces}
+    itf_w = {k: np.full(len(v), 1.0 / len(v)) for k, v in itf_nodes.items()}
+    return RestrictedBasis(np.asarray(nodes_m, float), psi, itf_nodes, itf_w, {i: i for i in range(n)}, {})

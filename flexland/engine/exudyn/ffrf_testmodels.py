@@ -1,0 +1,159 @@
+"""Small exudyn models around one flexible (or equivalent rigid) body, shared by the engine tests
+and ``benchmarks/bench_ffrf.py``: a cantilever (interface ``end_a`` clamped) and a drop-like
+setup (carriage mass fixed on ``end_a``, nonlinear ground contact at ``end_b``)."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+from exudyn.rigidBodyUtilities import GetRigidBodyNode, RigidBodyInertia
+
+from flexland.engine.exudyn.ffrf import (
+    FlexibleBodyHandle,
+    PreparedFlexibleBody,
+    add_flexible_body,
+    configure_implicit_solver,
+)
+from flexland.fem.reduced_body import ReducedBody
+
+# part x axis -> global -z: end_a on top, end_b at the bottom
+PART_TO_VERTICAL = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+
+
+@dataclass
+class Model:
+    system: object  # exu.SystemContainer (keep alive)
+    mbs: object
+    handle: FlexibleBodyHandle | None
+    info: dict
+
+
+def _ground_marker(mbs, point):
+    ground = mbs.AddObject(eii.ObjectGround())
+    return mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=list(map(float, point))))
+
+
+def build_cantilever(body: ReducedBody | PreparedFlexibleBody, reference_point_a_m, *, force_n=(0, 0, 0),
+                     basis="restricted", damping_ratio=0.0, gravity_m_s2=(0, 0, 0), output_node_indices=(),
+                     force_user_function=None) -> Model:
+    """Flexible body with interface end_a clamped to ground by a GenericJoint, a force on end_b."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    h = add_flexible_body(mbs, body, basis=basis, damping_ratio=damping_ratio, gravity_m_s2=gravity_m_s2,
+                          output_node_indices=output_node_indices)
+    mg = _ground_marker(mbs, reference_point_a_m)
+    mbs.AddObject(eii.GenericJoint(markerNumbers=[mg, h.marker("end_a")], constrainedAxes=[1] * 6,
+                                   visualization=eii.VGenericJoint(show=False)))
+    load_kw = {"loadVectorUserFunction": force_user_function} if force_user_function else {}
+    load = mbs.AddLoad(eii.LoadForceVector(markerNumber=h.marker("end_b"), loadVector=list(map(float, force_n)), **load_kw))
+    mbs.Assemble()
+    return Model(sc, mbs, h, {"load": load})
+
+
+def solve_static(model: Model) -> None:
+    s = exu.SimulationSettings()
+    s.staticSolver.verboseMode = 0
+    s.show.statistics = False
+    s.show.computationTime = False
+    s.solution.file.write = False
+    s.solution.sensors.active = False
+    model.mbs.SolveStatic(s)
+
+
+def marker_position(model: Model, marker: int) -> np.ndarray:
+    return np.asarray(model.mbs.GetMarkerOutput(marker, exu.OutputVariableType.Position))
+
+
+@dataclass(frozen=True)
+class DropSetup:
+    carriage_mass_kg: float = 100.0
+    touchdown_velocity_m_s: float = 2.0
+    contact_stiffness_n_m1_5: float = 1e9
+    contact_damping_n_s_m: float = 2e4
+    gravity_m_s2: float = 9.81
+    damping_ratio: float = 0.02
+
+
+def _contact_force_uf(k, c):
+    def uf(mbs, t, item, u, v, stiffness, damping, offset):
+        pen = -u[2]  # marker1 (footpoint) below the ground marker -> penetration
+        if pen <= 0.0:
+            return [0.0, 0.0, 0.0]
+        f = k * pen ** 1.5 - c * v[2] * min(1.0, pen / 1e-4)
+        return [0.0, 0.0, -max(f, 0.0)]  # connector force; exudyn applies its negative to marker1 (upwards)
+    return uf
+
+
+def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = DropSetup(), *, rigid: bool = False,
+               basis: str = "restricted", rotation_parameters: str = "euler_parameters") -> Model:
+    """Vertical part (end_a up) with a rigid carriage fixed on end_a, falling at the touchdown velocity
+    onto a Hertz-like ground contact acting on end_b (touching at t = 0). ``rigid=True`` replaces the
+    FFRF body by one rigid body with the same mass, centre of mass and inertia."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    g = [0.0, 0.0, -setup.gravity_m_s2]
+    v0 = [0.0, 0.0, -setup.touchdown_velocity_m_s]
+    A = PART_TO_VERTICAL
+    if isinstance(body, PreparedFlexibleBody):
+        raise TypeError("build_drop needs the ReducedBody (interface reference points)")
+    p_a_local = body.interface("end_a").reference_point_m
+    p_b_local = body.interface("end_b").reference_point_m
+    origin = -A @ p_b_local  # end_b at global z = 0
+    handle = None
+    if rigid:
+        inertia = RigidBodyInertia(mass=body.mass_kg, inertiaTensor=body.inertia_kg_m2,
+                                   com=list(body.center_of_mass_m), inertiaTensorAtCOM=True)
+        node = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(origin),
+                                            velocity=v0, rotationMatrix=A))
+        obj = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, physicsMass=inertia.mass,
+                                                physicsInertia=inertia.GetInertia6D(),
+                                                physicsCenterOfMass=list(inertia.com),
+                                                visualization=eii.VObjectRigidBody(show=False)))
+        mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=obj)), loadVector=g))
+        m_a = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(p_a_local)))
+        m_b = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(p_b_local)))
+    else:
+        handle = add_flexible_body(mbs, body, position_m=origin, rotation_matrix=A, velocity_m_s=v0,
+                                   damping_ratio=setup.damping_ratio, gravity_m_s2=g, basis=basis,
+                                   rotation_parameters=rotation_parameters)
+        m_a, m_b = handle.marker("end_a"), handle.marker("end_b")
+    # carriage: a rigid body whose reference point coincides with end_a, fixed to it
+    p_a = origin + A @ p_a_local
+    n_c = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(p_a),
+                                       velocity=v0, rotationMatrix=np.eye(3)))
+    mc = setup.carriage_mass_kg
+    o_c = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_c, physicsMass=mc, physicsInertia=[mc * 0.1] * 3 + [0, 0, 0],
+                                            visualization=eii.VObjectRigidBody(show=False)))
+    mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=o_c)), loadVector=g))
+    m_c = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_c, localPosition=[0, 0, 0]))
+    mbs.AddObject(eii.GenericJoint(markerNumbers=[m_c, m_a], constrainedAxes=[1] * 6,
+                                   rotationMarker0=np.eye(3), rotationMarker1=A.T,
+                                   visualization=eii.VGenericJoint(show=False)))
+    m_ground = _ground_marker(mbs, [0.0, 0.0, 0.0])
+    contact = mbs.AddObject(eii.CartesianSpringDamper(
+        markerNumbers=[m_ground, m_b], stiffness=[0, 0, 0], damping=[0, 0, 0],
+        springForceUserFunction=_contact_force_uf(setup.contact_stiffness_n_m1_5, setup.contact_damping_n_s_m),
+        visualization=eii.VCartesianSpringDamper(show=False)))
+    s_acc = mbs.AddSensor(eii.SensorBody(bodyNumber=o_c, storeInternal=True, writeToFile=False,
+                                         outputVariableType=exu.OutputVariableType.Acceleration))
+    s_force = mbs.AddSensor(eii.SensorObject(objectNumber=contact, storeInternal=True, writeToFile=False,
+                                             outputVariableType=exu.OutputVariableType.Force))
+    mbs.Assemble()
+    return Model(sc, mbs, handle, {"sensor_accel": s_acc, "sensor_ground_force": s_force})
+
+
+def run_dynamic(model: Model, end_time_s: float, step_size_s: float, **solver_kw) -> dict:
+    """Run generalized-alpha; return wall time and Newton statistics."""
+    s = exu.SimulationSettings()
+    configure_implicit_solver(s, end_time_s=end_time_s, step_size_s=step_size_s, **solver_kw)
+    solver = exu.MainSolverImplicitSecondOrder()
+    t0 = time.perf_counter()
+    ok = solver.SolveSystem(model.mbs, s)
+    wall = time.perf_counter() - t0
+    steps = max(1, solver.it.currentStepIndex)
+    return {"ok": bool(ok), "wall_s": wall, "steps": steps, "newton_iterations": solver.it.newtonStepsCount,
+            "newton_per_step": solver.it.newtonStepsCount / steps, "jacobians": solver.it.newtonJacobiCount,
+            "wall_per_sim_s": wall / end_time_s, "wall_per_step_s": wall / steps}
