@@ -11,6 +11,14 @@ Conventions
   ``ComputeHurtyCraigBamptonModes(..., RBE2)`` does it for FFRF use (the six rigid modes
   of the first interface are dropped), so the floating frame carries rigid motion.
   ``n_static_modes`` counts the static columns kept.
+* ``fixed_interface_frequencies_hz``: the CB normal modes (all interface nodes clamped);
+  ``free_free_frequencies_hz``: full-model elastic free-free frequencies (six rigid modes
+  dropped); ``meta["reduced_free_free_frequencies_hz"]``: the same from the reduced model.
+* ``surface_triangles``: linear triangles (each boundary six-node triangle split in four),
+  ``tets``: tet10 connectivity in VTK/meshio order (see ``flexland.fem.mesh``).
+* ``interfaces``: in part-file order; the first one is the one whose six rigid static modes
+  are dropped. ``reference_point_m`` is the unweighted mean of the node set.
+* Exact basis definition: ``flexland.fem.craig_bampton`` module docstring.
 * ``mass_matrix`` / ``stiffness_matrix`` are the full FE matrices (scipy CSR); kept so that
   invariants, static checks and full-model comparisons can be computed. The engine may
   compute its own reduced invariants from them.
@@ -49,6 +57,7 @@ class ReducedBody:
     volume_m3: float
     n_elements: int
     surface_triangles: np.ndarray | None = None  # (k, 3) node indices, for visualisation
+    tets: np.ndarray | None = None  # (m, 10) tet10 connectivity, VTK/meshio node order
     content_hash: str = ""
     meta: dict = field(default_factory=dict)
 

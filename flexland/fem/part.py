@@ -1,0 +1,207 @@
+"""Part files (``fem_meshes/*.toml``): load and validate into a frozen :class:`Part`.
+
+Schema (SI units; the part axis runs along z from 0 to ``length_m``)::
+
+    name = "tube_slender"            # optional, default: file stem
+    shape = "tube"                   # "tube" or "box_beam"
+    length_m = 2.0
+    # tube:      outer_radius_m, wall_thickness_m (optional: solid rod if omitted)
+    # box_beam:  width_m (x), height_m (y), wall_thickness_m (optional: solid if omitted)
+    mesh_size_m = 0.01               # optional, default: see default_mesh_size_m()
+    interfaces = ["end_a", "end_b"]  # optional; any of "end_a" (z=0), "end_b" (z=L), "mid" (z=L/2)
+    [material]
+    youngs_modulus_pa = 2.1e11
+    poisson_ratio = 0.3
+    density_kg_m3 = 7850
+
+Every error is a :class:`flexland.errors.UserInputError` with a one-line message naming the
+file, the key, the bad value and what was expected.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from flexland.errors import UserInputError
+
+SHAPES = ("tube", "box_beam")
+INTERFACE_NAMES = ("end_a", "end_b", "mid")
+_COMMON_KEYS = ("name", "shape", "length_m", "mesh_size_m", "interfaces", "material", "description")
+_SHAPE_KEYS = {
+    "tube": ("outer_radius_m", "wall_thickness_m"),
+    "box_beam": ("width_m", "height_m", "wall_thickness_m"),
+}
+_MATERIAL_KEYS = ("youngs_modulus_pa", "poisson_ratio", "density_kg_m3", "name")
+
+
+@dataclass(frozen=True)
+class Material:
+    youngs_modulus_pa: float
+    poisson_ratio: float
+    density_kg_m3: float
+
+    @property
+    def shear_modulus_pa(self) -> float:
+        return self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
+
+
+@dataclass(frozen=True)
+class Part:
+    """A validated part definition. Shape-specific fields not used by ``shape`` are None."""
+
+    name: str
+    shape: str
+    length_m: float
+    material: Material
+    mesh_size_m: float
+    interfaces: tuple[str, ...] = ("end_a", "end_b")
+    outer_radius_m: float | None = None
+    width_m: float | None = None
+    height_m: float | None = None
+    wall_thickness_m: float | None = None  # None: solid section
+    source: str = ""  # file the part was read from ("" when built in code)
+
+    def with_mesh_size(self, mesh_size_m: float) -> "Part":
+        _check_positive(self.source or "<part>", "mesh_size_m", mesh_size_m)
+        return replace(self, mesh_size_m=float(mesh_size_m))
+
+    def geometry_dict(self) -> dict:
+        """Everything that defines the mesh and the matrices (for hashing)."""
+        return {
+            "shape": self.shape, "length_m": self.length_m, "outer_radius_m": self.outer_radius_m,
+            "width_m": self.width_m, "height_m": self.height_m,
+            "wall_thickness_m": self.wall_thickness_m, "mesh_size_m": self.mesh_size_m,
+            "interfaces": list(self.interfaces),
+            "material": {"youngs_modulus_pa": self.material.youngs_modulus_pa,
+                         "poisson_ratio": self.material.poisson_ratio,
+                         "density_kg_m3": self.material.density_kg_m3},
+        }
+
+
+def default_mesh_size_m(shape: str, length_m: float, section_m: float, wall_m: float | None) -> float:
+    """Default element size: a quarter of the smallest section dimension, at most L/100."""
+    smallest = min(section_m, wall_m if wall_m else section_m)
+    return float(min(max(smallest, section_m / 4.0), length_m / 100.0))
+
+
+def load_part(path: str | Path) -> Part:
+    """Read and validate a part TOML file."""
+    path = Path(path)
+    label = path.name
+    if not path.is_file():
+        raise UserInputError(f"{path}: part file not found: expected an existing .toml file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise UserInputError(f"{label}: not valid TOML: {str(exc).splitlines()[0]}") from None
+    return part_from_dict(data, label=label, default_name=path.stem, source=str(path))
+
+
+def part_from_dict(data: dict, label: str = "<part>", default_name: str = "part",
+                   source: str = "") -> Part:
+    """Validate a dict with the part-file schema (see module docstring)."""
+    shape = data.get("shape")
+    if shape not in SHAPES:
+        raise UserInputError(f"{label}: key 'shape' = {shape!r}: expected one of {', '.join(SHAPES)}"
+                             + _suggest(shape, SHAPES))
+    _check_keys(label, "", data, _COMMON_KEYS + _SHAPE_KEYS[shape])
+    length = _number(label, data, "length_m")
+    _check_positive(label, "length_m", length)
+    wall = _number(label, data, "wall_thickness_m", required=False)
+    fields: dict = {}
+    if shape == "tube":
+        radius = _number(label, data, "outer_radius_m")
+        _check_positive(label, "outer_radius_m", radius)
+        if wall is not None and not 0.0 < wall < radius:
+            raise UserInputError(f"{label}: key 'wall_thickness_m' = {wall}: expected "
+                                 f"0 < wall_thickness_m < outer_radius_m ({radius})")
+        fields["outer_radius_m"] = radius
+        section = 2.0 * radius
+    else:
+        width = _number(label, data, "width_m")
+        height = _number(label, data, "height_m")
+        _check_positive(label, "width_m", width)
+        _check_positive(label, "height_m", height)
+        half = 0.5 * min(width, height)
+        if wall is not None and not 0.0 < wall < half:
+            raise UserInputError(f"{label}: key 'wall_thickness_m' = {wall}: expected "
+                                 f"0 < wall_thickness_m < min(width_m, height_m)/2 ({half})")
+        fields.update(width_m=width, height_m=height)
+        section = min(width, height)
+    mesh_size = _number(label, data, "mesh_size_m", required=False)
+    if mesh_size is None:
+        mesh_size = default_mesh_size_m(shape, length, section, wall)
+    _check_positive(label, "mesh_size_m", mesh_size)
+    if mesh_size > length / 4.0:
+        raise UserInputError(f"{label}: key 'mesh_size_m' = {mesh_size}: expected "
+                             f"0 < mesh_size_m <= length_m/4 ({length / 4.0})")
+    name = data.get("name", default_name)
+    if not isinstance(name, str) or not name:
+        raise UserInputError(f"{label}: key 'name' = {name!r}: expected a non-empty string")
+    return Part(name=name, shape=shape, length_m=length, material=_material(label, data),
+                mesh_size_m=mesh_size, interfaces=_interfaces(label, data),
+                wall_thickness_m=wall, source=source, **fields)
+
+
+def _material(label: str, data: dict) -> Material:
+    table = data.get("material")
+    if not isinstance(table, dict):
+        raise UserInputError(f"{label}: key 'material' = {table!r}: expected a [material] table "
+                             "with youngs_modulus_pa, poisson_ratio, density_kg_m3")
+    _check_keys(label, "material.", table, _MATERIAL_KEYS)
+    e = _number(label, table, "youngs_modulus_pa", prefix="material.")
+    nu = _number(label, table, "poisson_ratio", prefix="material.")
+    rho = _number(label, table, "density_kg_m3", prefix="material.")
+    _check_positive(label, "material.youngs_modulus_pa", e)
+    _check_positive(label, "material.density_kg_m3", rho)
+    if not -1.0 < nu < 0.5:
+        raise UserInputError(f"{label}: key 'material.poisson_ratio' = {nu}: expected "
+                             "-1 < poisson_ratio < 0.5")
+    return Material(youngs_modulus_pa=e, poisson_ratio=nu, density_kg_m3=rho)
+
+
+def _interfaces(label: str, data: dict) -> tuple[str, ...]:
+    names = data.get("interfaces", ["end_a", "end_b"])
+    if not isinstance(names, list) or not names:
+        raise UserInputError(f"{label}: key 'interfaces' = {names!r}: expected a non-empty list "
+                             f"of names from {', '.join(INTERFACE_NAMES)}")
+    for item in names:
+        if item not in INTERFACE_NAMES:
+            raise UserInputError(f"{label}: key 'interfaces' entry {item!r}: expected one of "
+                                 f"{', '.join(INTERFACE_NAMES)}" + _suggest(item, INTERFACE_NAMES))
+    if len(set(names)) != len(names):
+        raise UserInputError(f"{label}: key 'interfaces' = {names!r}: expected no duplicates")
+    return tuple(names)
+
+
+def _check_keys(label: str, prefix: str, data: dict, allowed: tuple[str, ...]) -> None:
+    for key in data:
+        if key not in allowed:
+            raise UserInputError(f"{label}: unknown key '{prefix}{key}'" + _suggest(key, allowed)
+                                 + f"; expected one of {', '.join(prefix + a for a in allowed)}")
+
+
+def _suggest(word, choices) -> str:
+    if not isinstance(word, str):
+        return ""
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _number(label: str, data: dict, key: str, required: bool = True, prefix: str = "") -> float | None:
+    if key not in data:
+        if required:
+            raise UserInputError(f"{label}: missing key '{prefix}{key}': expected a number in SI units")
+        return None
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise UserInputError(f"{label}: key '{prefix}{key}' = {value!r}: expected a finite number")
+    return float(value)
+
+
+def _check_positive(label: str, key: str, value: float) -> None:
+    if not value > 0.0 or not math.isfinite(value):
+        raise UserInputError(f"{label}: key '{key}' = {value}: expected {key.split('.')[-1]} > 0")
