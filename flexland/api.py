@@ -46,3 +46,44 @@ def run_case(case_or_path, model: str = "rigid", overrides=(), out_dir: str | Pa
         plot_channels({f"{case.name} ({model})": result}, out / "channels.png", chans,
                       title=f"{case.name}: {model} model")
     return result, summary
+
+
+def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid", "flexible"),
+                 progress: bool = True, extra_sections: list[str] = ()) -> dict:
+    """Run ``models`` of one case, write report.md, comparison.png and comparison.json.
+
+    The case's optional ``[reference]`` table (e.g. a paper's drop-test peaks) becomes the
+    labelled reference column; ``[limits]`` are checked. Returns the comparison document.
+    """
+    import sys
+
+    from flexland import report
+
+    case = load_case(case_or_path, overrides) if not hasattr(case_or_path, "system") else case_or_path
+    results, metrics, timing = {}, {}, {}
+    for model in models:
+        if progress:
+            print(f"[compare] {case.name}: running {model} model ...", file=sys.stderr, flush=True)
+        res = simulate(case, model=model)
+        results[model] = res
+        metrics[model] = report.model_metrics(res)
+        timing[model] = res.meta.get("wall_time_s")
+        if progress:
+            print(f"[compare] {case.name}: {model} done in {timing[model]:.2f} s", file=sys.stderr,
+                  flush=True)
+    ref = None
+    if getattr(case, "reference", None) is not None:
+        r = case.reference
+        ref = {"peak_accel_g": r.peak_accel_g, "peak_strut_force_n": r.peak_strut_force_n,
+               "max_stroke_m": r.max_stroke_m, "source": r.source, "note": r.note}
+    extra = {"wall_time_s": timing}
+    if "rigid" in timing and "flexible" in timing and timing["rigid"]:
+        extra["flexible_over_rigid_wall_ratio"] = timing["flexible"] / timing["rigid"]
+    doc = report.build_comparison(case.name, metrics, ref, extra)
+    notes = [f"{m}: wall time {t:.2f} s" for m, t in timing.items()]
+    if ref and ref.get("note"):
+        notes.append(ref["note"])
+    limits = case.limits.as_dict() if getattr(case, "limits", None) is not None else None
+    report.write_report(out_dir, doc, results, title=f"{case.name}: rigid vs flexible",
+                        limits=limits, notes=notes, sections=list(extra_sections))
+    return doc

@@ -12,6 +12,7 @@ import dataclasses
 import difflib
 import math
 import tomllib
+import types
 import typing
 from pathlib import Path
 from typing import Any
@@ -43,14 +44,18 @@ def _describe_bounds(meta: dict) -> str:
     return " and ".join(parts)
 
 
+def _unwrap_optional(ftype: Any) -> Any:
+    """``X | None`` -> X; anything else unchanged."""
+    if typing.get_origin(ftype) in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(ftype) if a is not type(None)]
+        if len(args) == 1:
+            return args[0]
+    return ftype
+
+
 def _check_value(where: str, key: str, value: Any, ftype: Any, meta: dict) -> Any:
     """Return the value converted to ``ftype`` or raise UserInputError."""
-    origin = typing.get_origin(ftype)
-    if origin is typing.Union or (origin is not None and type(None) in typing.get_args(ftype)):
-        args = [a for a in typing.get_args(ftype) if a is not type(None)]
-        if value is None:
-            return None
-        ftype = args[0]
+    ftype = _unwrap_optional(ftype)
     if ftype is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise UserInputError(f"{where}: key '{key}' = {value!r}: expected a number")
@@ -103,7 +108,7 @@ def build_dataclass(cls, raw: dict, where: str, prefix: str = ""):
     kwargs = {}
     for name, f in fields.items():
         full = f"{prefix}{name}"
-        ftype = hints[name]
+        ftype = _unwrap_optional(hints[name])
         if name not in raw:
             if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
                 raise UserInputError(f"{where}: missing key '{full}'")

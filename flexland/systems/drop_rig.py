@@ -17,6 +17,7 @@ import numpy as np
 
 from flexland.case import quantity, section
 from flexland.physics import contact, oleo
+from flexland.systems.common import Limits, Reference
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -109,6 +110,8 @@ class DropRigCase:
     ground: Ground = None  # type: ignore[assignment]
     structure: Structure = section(Structure)
     simulation: Simulation = section(Simulation)
+    reference: Reference | None = None
+    limits: Limits = section(Limits)
     name: str = quantity("drop_rig")
     description: str = quantity("")
     source_dir: str = quantity("", doc="set by the loader: directory of the case file")

@@ -1,0 +1,76 @@
+"""Drop rig: exudyn vs scipy reference (speed ratio, peak errors), Python vs symbolic force
+path, step convergence (h, h/2, h/4) of peak loads, energy balance."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from flexland.api import impact_energy_j, load_case, simulate
+from flexland.metrics import peak
+from flexland.systems.drop_rig_reference import solve_reference
+
+CASE = Path(__file__).resolve().parents[1] / "cases" / "drop_rig.toml"
+
+
+def _timed(fn, repeats: int):
+    best = float("inf")
+    out = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
+    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target,
+         "kind": kind}
+    if limit:
+        d["limit"] = limit
+    return d
+
+
+def run(smoke: bool) -> list[dict]:
+    t_end = 0.3 if smoke else 1.0
+    reps = 1 if smoke else 3
+    case = load_case(CASE, {"simulation.end_time_s": t_end})
+    case_py = load_case(CASE, {"simulation.end_time_s": t_end, "simulation.force_path": "python"})
+    t_ref, ref = _timed(lambda: solve_reference(case), reps)
+    t_ex, ex = _timed(lambda: simulate(case), reps)
+    t_py, _ = _timed(lambda: simulate(case_py), reps)
+    a, ta = peak(ex.time_s, ex["accel"])
+    ar, tar = peak(ref.time_s, ref["accel"])
+    s, _ = peak(ex.time_s, ex["stroke"])
+    sr, _ = peak(ref.time_s, ref["stroke"])
+    e0 = impact_energy_j(case)
+    figures = [
+        fig("rig_scipy_over_exudyn_wall_ratio", t_ref / t_ex, "x",
+            f"wall time of the scipy DOP853 reference (rtol 1e-10) / exudyn symbolic rig, "
+            f"{t_end} s simulated, same run (exudyn {t_ex:.3f} s, scipy {t_ref:.3f} s)", ">= 10"),
+        fig("rig_python_over_symbolic_wall_ratio", t_py / t_ex, "x",
+            f"Python user functions / symbolic user functions, {t_end} s simulated "
+            f"(python {t_py:.3f} s, symbolic {t_ex:.3f} s)"),
+        fig("rig_exudyn_wall_per_simulated_s", t_ex / t_end, "s/s",
+            "exudyn wall time per simulated second (informative only; noisy machine)"),
+        fig("rig_peak_accel_rel_error", abs(a / ar - 1), "-",
+            "exudyn vs reference peak carriage acceleration", "<= 0.005", "accuracy", {"max": 5e-3}),
+        fig("rig_peak_accel_time_error_s", abs(ta - tar), "s",
+            "exudyn vs reference time of peak acceleration", "<= 5e-4", "accuracy", {"max": 5e-4}),
+        fig("rig_max_stroke_rel_error", abs(s / sr - 1), "-",
+            "exudyn vs reference maximum stroke", "<= 0.005", "accuracy", {"max": 5e-3}),
+        fig("rig_energy_balance_rel_error", float(abs(ex["energy_error"]).max() / e0), "-",
+            "max |E(t) - E(0)| / touchdown kinetic energy, exudyn", "<= 0.005", "accuracy",
+            {"max": 5e-3}),
+    ]
+    h = case.simulation.step_s
+    peaks = []
+    for k in (1, 2, 4):
+        c = load_case(CASE, {"simulation.end_time_s": 0.05, "simulation.step_s": h / k,
+                             "simulation.output_step_s": h / k})
+        peaks.append(peak((r := simulate(c)).time_s, r["strut_force"])[0])
+    for i, k in enumerate((1, 2)):
+        figures.append(fig(f"rig_strut_peak_change_h_over_{k}_to_h_over_{2 * k}",
+                           abs(peaks[i] / peaks[i + 1] - 1), "-",
+                           f"relative change of peak strut force when the step is halved from "
+                           f"h/{k} (h = {h:g} s)", "<= 0.005", "accuracy", {"max": 5e-3}))
+    return figures

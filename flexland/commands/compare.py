@@ -1,0 +1,28 @@
+"""``flexland compare CASE --out DIR``: rigid and flexible runs, report.md, comparison.json."""
+from __future__ import annotations
+
+
+def add_parser(sub):
+    p = sub.add_parser("compare", help="run rigid and flexible models; write a comparison report")
+    p.add_argument("case", help="case file (TOML) or case name")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--models", default="rigid,flexible",
+                   help="comma-separated models to compare (default rigid,flexible)")
+    p.add_argument("--out", required=True, help="output directory")
+    return p
+
+
+def main(args) -> int:
+    from flexland.api import compare_case
+    from flexland.errors import UserInputError
+
+    models = tuple(m.strip() for m in args.models.split(",") if m.strip())
+    bad = [m for m in models if m not in ("rigid", "flexible")]
+    if bad or not models:
+        raise UserInputError(f"--models {args.models!r}: expected a comma list of rigid, flexible")
+    doc = compare_case(args.case, args.out, overrides=args.overrides, models=models)
+    for name, m in doc["models"].items():
+        print(f"{doc['case']} {name}: peak accel {m['peak_accel_g']:.3f} g, peak strut "
+              f"{m['peak_strut_force_n']:.4g} N, max stroke {m['max_stroke_m'] * 1e3:.1f} mm")
+    print(f"wrote {args.out}/report.md, comparison.json, comparison.png")
+    return 0
