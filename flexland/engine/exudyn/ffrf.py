@@ -121,7 +121,8 @@ def add_flexible_body(
     rotation_parameters: str = "euler_parameters",
     name: str = "",
     color=(0.2, 0.6, 0.9, 1.0),
-    source_body: ReducedBody | None = None,
+    initial_modal_coordinates=None,
+    initial_modal_velocities=None,
 ) -> FlexibleBodyHandle:
     """Add a Craig-Bampton body as ``ObjectFFRFreducedOrder``.
 
@@ -131,7 +132,8 @@ def add_flexible_body(
     ratio (scalar or per reduced mode, lowest first) of the frame-fixed reduced modes.
     gravity_m_s2: applied once through a mass-proportional load. A ``PreparedFlexibleBody`` may be
     passed instead of the ReducedBody to reuse invariants (then damping/basis/output/interface
-    arguments must match the prepared ones; they are taken from it)."""
+    arguments must match the prepared ones; they are taken from it). initial_modal_coordinates /
+    _velocities: initial values of the reduced (modal) coordinates (default zero)."""
     if isinstance(body, PreparedFlexibleBody):
         prep = body
     else:
@@ -151,8 +153,8 @@ def add_flexible_body(
     n_modal = mbs.AddNode(eii.NodeGenericODE2(name=("NodeGeneric:" + name) if name else "",
                                               numberOfODE2Coordinates=n_modes,
                                               referenceCoordinates=[0.0] * n_modes,
-                                              initialCoordinates=[0.0] * n_modes,
-                                              initialCoordinates_t=[0.0] * n_modes))
+                                              initialCoordinates=_vec(initial_modal_coordinates, n_modes),
+                                              initialCoordinates_t=_vec(initial_modal_velocities, n_modes)))
 
     def container(a):
         mc = exu.MatrixContainer()
@@ -200,6 +202,15 @@ def add_flexible_body(
     return FlexibleBodyHandle(obj, n_rigid, n_modal, n_modes, markers, pos_markers, prep, gravity_load)
 
 
+def _vec(values, n: int) -> list:
+    if values is None:
+        return [0.0] * n
+    v = np.asarray(values, dtype=float).ravel()
+    if v.shape != (n,):
+        raise ValueError(f"expected {n} modal values, got {v.size}")
+    return [float(x) for x in v]
+
+
 def add_node_position_marker(mbs, handle: FlexibleBodyHandle, fe_node: int) -> int:
     """MarkerSuperElementPosition at one FE node of the body."""
     local = handle.prepared.basis.output_nodes.get(int(fe_node))
@@ -226,6 +237,48 @@ def flexible_state(mbs, handle: FlexibleBodyHandle) -> dict:
     return {"q": q, "q_t": q_t, "frame_position_m": pos, "frame_velocity_m_s": vel, "rotation_matrix": A,
             "angular_velocity_local_rad_s": omega_local, "center_of_mass_m": com,
             "center_of_mass_velocity_m_s": com_vel, "momentum_kg_m_s": inv.mass_kg * com_vel}
+
+
+_STATE_OUTPUTS = {
+    "frame_position_m": ("rigid_node", exu.OutputVariableType.Position),
+    "frame_velocity_m_s": ("rigid_node", exu.OutputVariableType.Velocity),
+    "frame_acceleration_m_s2": ("rigid_node", exu.OutputVariableType.Acceleration),
+    "rotation_matrix": ("rigid_node", exu.OutputVariableType.RotationMatrix),
+    "angular_velocity_local_rad_s": ("rigid_node", exu.OutputVariableType.AngularVelocityLocal),
+    "q": ("modal_node", exu.OutputVariableType.Coordinates),
+    "q_t": ("modal_node", exu.OutputVariableType.Coordinates_t),
+}
+
+
+def add_state_sensors(mbs, handle: FlexibleBodyHandle, outputs=tuple(_STATE_OUTPUTS)) -> dict:
+    """Internally stored node sensors of the frame and the modal coordinates (call before Assemble)."""
+    sensors = {}
+    for key in outputs:
+        node_attr, ov = _STATE_OUTPUTS[key]
+        sensors[key] = mbs.AddSensor(eii.SensorNode(nodeNumber=getattr(handle, node_attr), storeInternal=True,
+                                                    writeToFile=False, outputVariableType=ov))
+    return sensors
+
+
+def state_history(mbs, handle: FlexibleBodyHandle, sensors: dict) -> dict:
+    """Sampled states from ``add_state_sensors`` (time first), plus the centre of mass, its
+    velocity and the linear momentum when the needed sensors exist."""
+    out = {}
+    for key, s in sensors.items():
+        data = np.asarray(mbs.GetSensorStoredData(s))
+        out["time_s"] = data[:, 0]
+        out[key] = data[:, 1:].reshape(len(data), 3, 3) if key == "rotation_matrix" else data[:, 1:]
+    need = {"frame_position_m", "frame_velocity_m_s", "rotation_matrix", "angular_velocity_local_rad_s", "q", "q_t"}
+    if need <= set(out):
+        inv = handle.prepared.invariants
+        c = inv.center_of_mass_m[None, :] + out["q"] @ inv.mPhitTPsi.T / inv.mass_kg
+        c_t = out["q_t"] @ inv.mPhitTPsi.T / inv.mass_kg
+        A = out["rotation_matrix"]
+        out["center_of_mass_m"] = out["frame_position_m"] + np.einsum("kij,kj->ki", A, c)
+        rel = np.cross(out["angular_velocity_local_rad_s"], c) + c_t
+        out["center_of_mass_velocity_m_s"] = out["frame_velocity_m_s"] + np.einsum("kij,kj->ki", A, rel)
+        out["momentum_kg_m_s"] = inv.mass_kg * out["center_of_mass_velocity_m_s"]
+    return out
 
 
 def configure_implicit_solver(settings, *, end_time_s: float, step_size_s: float, spectral_radius: float = 0.8,

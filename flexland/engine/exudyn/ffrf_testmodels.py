@@ -108,9 +108,9 @@ def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = Drop
                                    com=list(body.center_of_mass_m), inertiaTensorAtCOM=True)
         node = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(origin),
                                             velocity=v0, rotationMatrix=A))
-        obj = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, physicsMass=inertia.mass,
-                                                physicsInertia=inertia.GetInertia6D(),
-                                                physicsCenterOfMass=list(inertia.com),
+        obj = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, mass=inertia.mass,
+                                                inertia=inertia.GetInertia6D(),
+                                                centerOfMass=list(inertia.com),
                                                 visualization=eii.VObjectRigidBody(show=False)))
         mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=obj)), loadVector=g))
         m_a = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(p_a_local)))
@@ -123,14 +123,13 @@ def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = Drop
     # carriage: a rigid body whose reference point coincides with end_a, fixed to it
     p_a = origin + A @ p_a_local
     n_c = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(p_a),
-                                       velocity=v0, rotationMatrix=np.eye(3)))
+                                       velocity=v0, rotationMatrix=A))
     mc = setup.carriage_mass_kg
-    o_c = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_c, physicsMass=mc, physicsInertia=[mc * 0.1] * 3 + [0, 0, 0],
+    o_c = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_c, mass=mc, inertia=[mc * 0.1] * 3 + [0, 0, 0],
                                             visualization=eii.VObjectRigidBody(show=False)))
     mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=o_c)), loadVector=g))
     m_c = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_c, localPosition=[0, 0, 0]))
     mbs.AddObject(eii.GenericJoint(markerNumbers=[m_c, m_a], constrainedAxes=[1] * 6,
-                                   rotationMarker0=np.eye(3), rotationMarker1=A.T,
                                    visualization=eii.VGenericJoint(show=False)))
     m_ground = _ground_marker(mbs, [0.0, 0.0, 0.0])
     contact = mbs.AddObject(eii.CartesianSpringDamper(
