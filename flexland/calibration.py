@@ -1,0 +1,122 @@
+"""Calibrate a small, named set of uncertain case parameters to measured peaks, then predict
+other conditions with the fitted values and no refit.
+
+The objective is the vector of relative errors of the Table-2 peaks (peak acceleration,
+peak strut load, maximum stroke) against a reference; parameters are dotted case keys with
+bounds, fitted by a bounded least-squares search (scipy) from a few starts.
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from flexland.case import load_case
+from flexland.engine.base import simulate
+from flexland.errors import SimulationDiverged, UserInputError
+from flexland.report import METRICS, model_metrics
+
+
+@dataclass(frozen=True)
+class Parameter:
+    key: str  # dotted case key
+    lower: float
+    upper: float
+    log: bool = False  # search in log space (stiffnesses, areas)
+    meaning: str = ""
+
+    def to_unit(self, v: float) -> float:
+        lo, hi, v = (np.log(self.lower), np.log(self.upper), np.log(v)) if self.log else (
+            self.lower, self.upper, v)
+        return float((v - lo) / (hi - lo))
+
+    def from_unit(self, u: float) -> float:
+        lo, hi = (np.log(self.lower), np.log(self.upper)) if self.log else (self.lower, self.upper)
+        v = lo + float(np.clip(u, 0.0, 1.0)) * (hi - lo)
+        return float(np.exp(v)) if self.log else float(v)
+
+
+@dataclass
+class CalibrationResult:
+    params: dict[str, float]
+    residuals: dict[str, float]  # relative errors at the optimum
+    nominal_residuals: dict[str, float]
+    n_simulations: int
+    history: list = field(default_factory=list)
+
+    @property
+    def rms_error(self) -> float:
+        return float(np.sqrt(np.mean(np.square(list(self.residuals.values())))))
+
+    @property
+    def nominal_rms_error(self) -> float:
+        return float(np.sqrt(np.mean(np.square(list(self.nominal_residuals.values())))))
+
+
+def _residuals(metrics: dict, reference: dict, keys) -> dict:
+    return {k: (metrics[k] - reference[k]) / reference[k] for k in keys}
+
+
+def calibrate(case_source, parameters: list[Parameter], reference: dict, model: str = "rigid",
+              overrides: dict | None = None, metric_keys=tuple(METRICS), starts: int = 2,
+              max_simulations: int = 60, progress: bool = True) -> CalibrationResult:
+    """Fit ``parameters`` so that the model's peaks match ``reference`` ({metric: value})."""
+    keys = [k for k in metric_keys if reference.get(k)]
+    if not keys:
+        raise UserInputError("calibration: the reference has none of " + ", ".join(metric_keys))
+    base = dict(overrides or {})
+    count = {"n": 0}
+    history = []
+
+    def evaluate(values: dict) -> dict:
+        count["n"] += 1
+        case = load_case(case_source, {**base, **values})
+        return model_metrics(simulate(case, model=model))
+
+    def fun(u):
+        values = {p.key: p.from_unit(x) for p, x in zip(parameters, u)}
+        try:
+            res = _residuals(evaluate(values), reference, keys)
+        except SimulationDiverged:
+            return np.full(len(keys), 10.0)
+        history.append((values, res))
+        if progress:
+            rms = np.sqrt(np.mean(np.square(list(res.values()))))
+            print(f"[calibrate] #{count['n']}: rms error {rms * 100:.2f} %  "
+                  + ", ".join(f"{k}={v:.4g}" for k, v in values.items()), file=sys.stderr,
+                  flush=True)
+        return np.array(list(res.values()))
+
+    nominal_case = load_case(case_source, base)
+    nominal_values = {p.key: _get(nominal_case, p.key) for p in parameters}
+    nominal = _residuals(model_metrics(simulate(nominal_case, model=model)), reference, keys)
+    rng = np.random.default_rng(0)
+    x0s = [np.array([p.to_unit(np.clip(nominal_values[p.key], p.lower, p.upper))
+                     for p in parameters])]
+    x0s += [rng.uniform(0.15, 0.85, len(parameters)) for _ in range(max(starts - 1, 0))]
+    best = None
+    budget = max(max_simulations // max(len(x0s), 1), 4 * len(parameters) + 2)
+    for x0 in x0s:
+        sol = least_squares(fun, x0, bounds=(0.0, 1.0), diff_step=0.02, x_scale=1.0,
+                            max_nfev=budget, xtol=1e-4, ftol=1e-6)
+        if best is None or sol.cost < best.cost:
+            best = sol
+    params = {p.key: p.from_unit(x) for p, x in zip(parameters, best.x)}
+    final = _residuals(evaluate(params), reference, keys)
+    return CalibrationResult(params, final, nominal, count["n"], history)
+
+
+def _get(case, dotted: str):
+    obj = case
+    for part in dotted.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def predict(case_source, params: dict, model: str = "rigid", overrides: dict | None = None):
+    """Run another condition with calibrated ``params`` (no refit): (metrics, Result)."""
+    case = load_case(case_source, {**(overrides or {}), **params})
+    result = simulate(case, model=model)
+    return model_metrics(result), result
