@@ -1,0 +1,75 @@
+"""``flexland sweep CASE.toml --vary KEY=START:STOP:NUM ... [--lhs N | --mc N] [--seed S]
+[--dist KEY=KIND:...] [--study STUDY.toml] [--workers N | --scheduler ADDRESS] --out DIR``."""
+from __future__ import annotations
+
+
+def add_parser(sub):
+    p = sub.add_parser("sweep", help="grid / Latin hypercube / Monte Carlo study over case keys "
+                       "(resumable); write summary.csv, results.nc, report.md")
+    p.add_argument("case", nargs="?", help="base case file (TOML) or name; optional with --study")
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=START:STOP:NUM",
+                   help="vary a dotted case key: START:STOP:NUM (grid), START:STOP (uniform for "
+                   "--lhs/--mc) or V1,V2,... (grid levels)")
+    p.add_argument("--dist", action="append", default=[], metavar="KEY=KIND:P1:P2",
+                   help="random key for --lhs/--mc: uniform:LOW:HIGH, normal:MEAN:STD, "
+                   "truncnormal:MEAN:STD:LOW:HIGH")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="fixed override for every sample")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--lhs", type=int, metavar="N", help="Latin hypercube of N samples")
+    g.add_argument("--mc", type=int, metavar="N", help="Monte Carlo of N samples")
+    p.add_argument("--seed", type=int, metavar="S", help="seed of --lhs/--mc (default 0)")
+    p.add_argument("--sample-seed-key", metavar="KEY",
+                   help="integer case key set to an independent seed per sample")
+    p.add_argument("--study", metavar="STUDY.toml", help="study file (case, [vary], [dist], "
+                   "[design], [set], [[surface]]); CLI options add to it")
+    p.add_argument("--model", default=None, help="rigid (default) or flexible")
+    e = p.add_mutually_exclusive_group()
+    e.add_argument("--workers", type=int, metavar="N",
+                   help="local worker processes (default: all cores; 0 = in-process)")
+    e.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--surface", action="append", default=[], metavar="RESPONSE[:FORM]",
+                   help="fit a response surface (FORM nsf|quadratic|cubic, default nsf) of a "
+                   "metric, e.g. peak_ground_force_n:nsf")
+    p.add_argument("--retry-failed", action="store_true", help="on resume, rerun failed samples")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--out", required=True, help="output directory (rerun to resume)")
+    return p
+
+
+def main(args) -> int:
+    import dataclasses
+
+    from flexland.errors import UserInputError
+    from flexland.study.response_surface import FORMS
+    from flexland.study.spec import SurfaceSpec, build_spec
+
+    if args.workers is not None and args.workers < 0:
+        raise UserInputError(f"--workers {args.workers}: expected >= 0")
+    spec = build_spec(args.case, vary=args.vary, dists=args.dist, sets=args.sets, lhs=args.lhs,
+                      mc=args.mc, seed=args.seed, study=args.study, model=args.model,
+                      sample_seed_key=args.sample_seed_key)
+    extra = []
+    for text in args.surface:
+        resp, _, form = text.partition(":")
+        form = form or "nsf"
+        if form not in FORMS:
+            raise UserInputError(f"--surface {text!r}: form {form!r}: expected one of "
+                                 f"{', '.join(FORMS)}")
+        extra.append(SurfaceSpec(resp, form, ()))
+    if extra:
+        spec = dataclasses.replace(spec, surfaces=spec.surfaces + tuple(extra))
+    if args.scheduler:  # fail fast, before anything is written
+        from flexland.study.executors import DaskExecutor
+
+        DaskExecutor(address=args.scheduler)
+
+    from flexland.study.run import run_study
+
+    out = run_study(spec, args.out, workers=args.workers, scheduler=args.scheduler,
+                    progress=not args.no_progress, retry_failed=args.retry_failed)
+    n = spec.design.n_samples
+    print(f"sweep {spec.name}: {n} samples ({out.n_ok} ok, {out.n_failed} failed; "
+          f"{out.n_run} computed, {n - out.n_run} resumed) in {out.wall_time_s:.1f} s on "
+          f"{out.executor}; wrote {args.out}/summary.csv, results.nc, report.md")
+    return 0

@@ -1,0 +1,197 @@
+"""Where samples run: a local process pool (default), Dask distributed, or in-process.
+
+An executor maps :func:`run_sample` over tasks and yields records as they finish (any
+order). A task is plain data — (sample index, case TOML as a dict, its directory, model,
+overrides) — so it pickles to any worker, local or remote; the record it returns is plain
+data too. A failing sample (diverged, out-of-range value, any exception) becomes a record
+with ``status = "failed"`` and a one-line reason; it never raises.
+
+Dask is optional: it is imported only when a Dask executor is made.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+import time
+from dataclasses import dataclass
+from typing import Iterable, Iterator
+
+DASK_HINT = "pip install 'dask[distributed]>=2024.1'"
+
+
+@dataclass(frozen=True)
+class Task:
+    sample: int
+    case_raw: dict
+    source_dir: str
+    model: str
+    overrides: dict
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
+
+
+def metrics_from_summary(summary: dict) -> dict:
+    """The study metrics of one run: envelope over legs for multi-leg systems, plus any
+    scalar top-level summary figure (e.g. a stability margin) other systems add."""
+    peaks = summary.get("peaks", {})
+
+    def env(name):
+        vals = [p["value"] for k, p in peaks.items()
+                if (k == name or k.startswith(name + "_")) and not k.startswith(name + "_rate")]
+        return max(vals) if vals else float("nan")
+
+    out = {"peak_accel_g": float(summary.get("peak_accel_g", float("nan"))),
+           "peak_strut_force_n": env("strut_force"),
+           "max_stroke_m": env("stroke"),
+           "peak_ground_force_n": env("ground_force"),
+           "energy_error": float(summary.get("energy", {}).get("relative_error") or float("nan"))}
+    skip = {"wall_time_s", "peak_accel_g"}
+    for k, v in summary.items():
+        if k not in skip and isinstance(v, (int, float)) and not isinstance(v, bool):
+            out.setdefault(k, float(v))
+    return out
+
+
+def run_sample(task: Task) -> dict:
+    """Run one sample; never raises. Returns {sample, status, reason, metrics, wall_time_s}."""
+    t0 = time.perf_counter()
+    try:
+        import dataclasses
+
+        from flexland.api import run_case
+        from flexland.case import load_case
+
+        case = load_case(task.case_raw, task.overrides)
+        if hasattr(case, "source_dir"):
+            case = dataclasses.replace(case, source_dir=task.source_dir)
+        _, summary = run_case(case, model=task.model)
+        rec = {"status": "ok", "reason": "", "metrics": metrics_from_summary(summary)}
+    except Exception as exc:  # a failed sample is data, not a crash
+        rec = {"status": "failed", "reason": _one_line(exc), "metrics": {}}
+    rec["sample"] = task.sample
+    rec["wall_time_s"] = time.perf_counter() - t0
+    rec["worker_pid"] = os.getpid()
+    return rec
+
+
+class SerialExecutor:
+    """In-process, one at a time (``--workers 0``): for debugging and profiling."""
+    name = "serial"
+
+    def __init__(self):
+        self.workers = 1
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def map_unordered(self, fn, tasks: Iterable) -> Iterator[dict]:
+        for t in tasks:
+            yield fn(t)
+
+
+class LocalExecutor:
+    """A pool of ``workers`` local processes (forkserver: no inherited threads or locks)."""
+    name = "local"
+
+    def __init__(self, workers: int | None = None):
+        self.workers = int(workers or os.cpu_count() or 1)
+        self._pool = None
+
+    def __enter__(self):
+        methods = multiprocessing.get_all_start_methods()
+        ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self
+
+    def __exit__(self, *exc):
+        self._pool.shutdown(wait=exc[0] is None, cancel_futures=True)
+        return False
+
+    def warm_up(self) -> None:
+        """Start every worker and import the simulator there (not counted in throughput)."""
+        list(self._pool.map(_warm, range(self.workers)))
+
+    def map_unordered(self, fn, tasks: Iterable) -> Iterator[dict]:
+        futures = [self._pool.submit(fn, t) for t in tasks]
+        try:
+            for fut in cf.as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+
+def _warm(_):
+    import importlib
+
+    from flexland.engine.base import ENGINES
+
+    for module in ENGINES.values():  # the simulator backends' own packages
+        importlib.import_module(module)
+    return os.getpid()
+
+
+class DaskExecutor:
+    """Dask distributed: an existing scheduler (``address``) or a given ``Client``/cluster."""
+    name = "dask"
+
+    def __init__(self, address: str | None = None, client=None, cluster=None):
+        try:
+            import distributed
+        except ImportError:
+            from flexland.errors import UserInputError
+
+            raise UserInputError(f"--scheduler needs Dask: {DASK_HINT}") from None
+        self._distributed = distributed
+        self._address, self._client, self._cluster = address, client, cluster
+        self._own = client is None
+        self.workers = None
+
+    def __enter__(self):
+        if self._client is None:
+            target = self._cluster if self._cluster is not None else self._address
+            try:
+                self._client = self._distributed.Client(target, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                from flexland.errors import UserInputError
+
+                raise UserInputError(f"--scheduler {self._address!r}: cannot connect "
+                                     f"({_one_line(exc)})") from None
+        self.workers = sum(w.get("nthreads", 1) for w in
+                           self._client.scheduler_info().get("workers", {}).values()) or None
+        return self
+
+    def __exit__(self, *exc):
+        if self._own and self._client is not None:
+            self._client.close()
+        return False
+
+    def warm_up(self) -> None:
+        self._client.run(_warm, 0)
+
+    def map_unordered(self, fn, tasks: Iterable) -> Iterator[dict]:
+        tasks = list(tasks)
+        if not tasks:
+            return
+        futures = self._client.map(fn, tasks, pure=False)
+        try:
+            for fut in self._distributed.as_completed(futures):
+                yield fut.result()
+        finally:
+            self._client.cancel(futures)
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None):
+    """The CLI's choice: ``--scheduler`` → Dask, ``--workers 0`` → serial, else local pool."""
+    if scheduler:
+        return DaskExecutor(address=scheduler)
+    if workers == 0:
+        return SerialExecutor()
+    return LocalExecutor(workers)

@@ -1,0 +1,86 @@
+"""Run a study: design → tasks → executor → journal → summary.csv, results.nc, report.md.
+
+``run_study(spec, out_dir)`` is the public entry (the ``sweep`` command is a thin wrapper).
+Rerunning it on the same directory resumes: finished samples (ok or failed) come from the
+journal and are not recomputed; a different study in that directory is a UserInputError.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from flexland.study.executors import Task, make_executor, run_sample
+from flexland.study.store import StudyStore
+
+
+@dataclass
+class StudyOutcome:
+    out_dir: Path
+    records: dict            # sample -> record
+    n_run: int               # samples computed in this call (the rest were resumed)
+    wall_time_s: float
+    executor: str
+    files: dict = field(default_factory=dict)
+
+    @property
+    def n_ok(self) -> int:
+        return sum(r["status"] == "ok" for r in self.records.values())
+
+    @property
+    def n_failed(self) -> int:
+        return sum(r["status"] == "failed" for r in self.records.values())
+
+
+def make_tasks(spec, samples) -> list[Task]:
+    src = os.path.dirname(spec.case_path)
+    return [Task(i, spec.case_raw, src, spec.model, spec.sample_overrides(i)) for i in samples]
+
+
+def run_study(spec, out_dir, executor=None, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True, retry_failed: bool = False,
+              report: bool = True, fn=run_sample) -> StudyOutcome:
+    """Run (or resume) ``spec`` into ``out_dir``; return its records and written files.
+
+    ``executor``: any object with ``__enter__/__exit__`` and ``map_unordered(fn, tasks)``
+    (see :mod:`flexland.study.executors`); default from ``workers`` / ``scheduler``.
+    """
+    from tqdm import tqdm
+
+    t0 = time.perf_counter()
+    executor = executor if executor is not None else make_executor(workers, scheduler)
+    store = StudyStore(out_dir)
+    done = store.open(spec)
+    if retry_failed:
+        done = store.forget_failed(done)
+    n = spec.design.n_samples
+    todo = [i for i in range(n) if i not in done]
+    bar = tqdm(total=n, initial=n - len(todo), file=sys.stderr, unit="sample",
+               desc=f"sweep {spec.name}", disable=not progress, dynamic_ncols=True)
+    n_run = 0
+    try:
+        if todo:
+            with executor, store:
+                for rec in executor.map_unordered(fn, make_tasks(spec, todo)):
+                    ov = spec.sample_overrides(rec["sample"])
+                    rec["inputs"] = {k: ov[k] for k in spec.design.keys}
+                    store.append(rec)
+                    done[rec["sample"]] = rec
+                    n_run += 1
+                    bar.update(1)
+                    failed = sum(r["status"] == "failed" for r in done.values())
+                    if failed:
+                        bar.set_postfix(failed=failed, refresh=False)
+    finally:
+        bar.close()
+        csv_path, nc_path = store.write_final(spec, done)  # partial (pending) if interrupted
+    out = StudyOutcome(Path(out_dir), done, n_run, time.perf_counter() - t0,
+                       getattr(executor, "name", type(executor).__name__),
+                       {"summary_csv": csv_path, "results_nc": nc_path})
+    if report:
+        from flexland.study.report import write_report
+
+        out.files.update(write_report(out, spec))
+    return out

@@ -1,0 +1,196 @@
+"""Results of a study on disk; durable, resumable, atomic.
+
+``DIR/study.json``   what the study is (base case, model, fixed overrides, design, fingerprint);
+                     written once, before any sample runs.
+``DIR/journal.jsonl`` one JSON line per finished sample, flushed and fsync'ed as it lands, so
+                     a killed study loses at most the samples that were running.
+``DIR/summary.csv``  one row per sample: ``sample``, ``status``, the varied keys, metrics,
+                     ``reason`` (rebuilt from the journal, written atomically).
+``DIR/results.nc``   the same as a labelled array file (xarray → NetCDF4/HDF5 via h5netcdf):
+                     ``inputs(sample, key)``, one variable per metric (``units`` attribute),
+                     ``status(sample)``, ``reason(sample)``; written atomically.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from flexland.errors import UserInputError
+
+METRIC_UNITS = {"peak_accel_g": "g", "peak_strut_force_n": "N", "max_stroke_m": "m",
+                "peak_ground_force_n": "N", "energy_error": "1 (of impact energy)",
+                "wall_time_s": "s"}
+JOURNAL, STUDY, CSV_NAME, NC_NAME = "journal.jsonl", "study.json", "summary.csv", "results.nc"
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.partial")
+    with open(tmp, "w") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def metric_names(records) -> list[str]:
+    """Core metrics first (fixed order), then any extra ones the system reports, sorted."""
+    extra = sorted({k for r in records for k in r.get("metrics", {})} - set(METRIC_UNITS))
+    return [k for k in METRIC_UNITS if k != "wall_time_s"] + extra + ["wall_time_s"]
+
+
+class StudyStore:
+    def __init__(self, out_dir: str | Path):
+        self.dir = Path(out_dir)
+        self._fh = None
+
+    # -------------------------------------------------------------- study identity
+    def open(self, spec) -> dict[int, dict]:
+        """Create or reopen DIR for ``spec``; return the finished records found there."""
+        self.dir.mkdir(parents=True, exist_ok=True)
+        study_file = self.dir / STUDY
+        fp = spec.fingerprint()
+        if study_file.exists():
+            try:
+                old = json.loads(study_file.read_text())
+            except (json.JSONDecodeError, OSError):
+                raise UserInputError(f"{study_file}: unreadable; remove it or use another "
+                                     "--out") from None
+            if old.get("fingerprint") != fp:
+                what = _what_differs(old, spec)
+                raise UserInputError(f"{self.dir}: holds a different study ({what}); use "
+                                     "another --out or remove that directory")
+        else:
+            if (self.dir / JOURNAL).exists():
+                raise UserInputError(f"{self.dir}: has {JOURNAL} but no {STUDY}; use another "
+                                     "--out or remove that directory")
+            _atomic_write_text(study_file, json.dumps(describe(spec), indent=1))
+        return self.load_journal(spec.design.n_samples)
+
+    def load_journal(self, n_samples: int) -> dict[int, dict]:
+        path = self.dir / JOURNAL
+        done: dict[int, dict] = {}
+        if not path.exists():
+            return done
+        data = path.read_bytes()
+        end = data.rfind(b"\n") + 1
+        if end < len(data):  # a line cut by a kill: drop it, so appends start clean
+            with open(path, "r+b") as fh:
+                fh.truncate(end)
+        for line in data[:end].decode().splitlines():
+            try:
+                rec = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            i = rec.get("sample")
+            if isinstance(i, int) and 0 <= i < n_samples:
+                done[i] = rec
+        return done
+
+    # -------------------------------------------------------------- journal
+    def __enter__(self):
+        self._fh = open(self.dir / JOURNAL, "a")
+        return self
+
+    def __exit__(self, *exc):
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+        return False
+
+    def append(self, record: dict) -> None:
+        self._fh.write(json.dumps(record, allow_nan=True) + "\n")
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
+
+    def forget_failed(self, done: dict[int, dict]) -> dict[int, dict]:
+        """``--retry-failed``: keep only ok records (the journal is rewritten atomically)."""
+        keep = {i: r for i, r in done.items() if r.get("status") == "ok"}
+        _atomic_write_text(self.dir / JOURNAL,
+                           "".join(json.dumps(keep[i]) + "\n" for i in sorted(keep)))
+        return keep
+
+    # -------------------------------------------------------------- final files
+    def write_final(self, spec, records: dict[int, dict]) -> tuple[Path, Path]:
+        n, keys = spec.design.n_samples, list(spec.design.keys)
+        metrics = metric_names(records.values())
+        table = np.full((n, len(metrics)), np.nan)
+        status, reason = ["pending"] * n, [""] * n
+        for i, rec in records.items():
+            status[i], reason[i] = rec["status"], rec.get("reason", "")
+            for j, m in enumerate(metrics):
+                v = rec["wall_time_s"] if m == "wall_time_s" else rec.get("metrics", {}).get(m)
+                table[i, j] = np.nan if v is None else float(v)
+        inputs = np.array([[float(spec.sample_overrides(i)[k]) for k in keys]
+                           for i in range(n)]).reshape(n, len(keys))
+        csv_path = self._write_csv(keys, inputs, metrics, table, status, reason)
+        nc_path = self._write_nc(spec, keys, inputs, metrics, table, status, reason)
+        return csv_path, nc_path
+
+    def _write_csv(self, keys, inputs, metrics, table, status, reason) -> Path:
+        import io
+
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["sample", "status", *keys, *metrics, "reason"])
+        fmt = (lambda x: "" if math.isnan(x) else repr(float(x)))
+        for i in range(len(status)):
+            w.writerow([i, status[i], *map(fmt, inputs[i]), *map(fmt, table[i]), reason[i]])
+        path = self.dir / CSV_NAME
+        _atomic_write_text(path, buf.getvalue())
+        return path
+
+    def _write_nc(self, spec, keys, inputs, metrics, table, status, reason) -> Path:
+        import xarray as xr
+
+        n = len(status)
+        ds = xr.Dataset(coords={"sample": np.arange(n), "key": np.array(keys, dtype=str)})
+        ds["inputs"] = (("sample", "key"), inputs, {"long_name": "varied case keys (SI units "
+                                                    "as named)"})
+        for j, m in enumerate(metrics):
+            ds[m] = ("sample", table[:, j], {"units": METRIC_UNITS.get(m, "")})
+        ds["status"] = ("sample", np.array(status, dtype=str), {"flag_values": "ok failed pending"})
+        ds["reason"] = ("sample", np.array(reason, dtype=str))
+        ds.attrs.update({"case": spec.case_path, "model": spec.model,
+                         "method": spec.design.method,
+                         "seed": -1 if spec.design.seed is None else spec.design.seed,
+                         "fixed_overrides": json.dumps(spec.fixed),
+                         "fingerprint": spec.fingerprint(), "title": f"flexland study {spec.name}"})
+        path = self.dir / NC_NAME
+        tmp = self.dir / f".{NC_NAME}.partial"
+        ds.to_netcdf(tmp, engine="h5netcdf")
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+        return path
+
+
+def describe(spec) -> dict:
+    return {"fingerprint": spec.fingerprint(), "name": spec.name, "case": spec.case_path,
+            "model": spec.model, "fixed": spec.fixed, "design": spec.design.to_dict()}
+
+
+def _what_differs(old: dict, spec) -> str:
+    new = describe(spec)
+    for k, label in (("case", "base case"), ("model", "model"), ("fixed", "--set overrides")):
+        if old.get(k) != new[k]:
+            return f"{label} differs"
+    od, nd = old.get("design", {}), new["design"]
+    for k in ("method", "keys", "seed"):
+        if od.get(k) != nd[k]:
+            return f"design {k}: {od.get(k)} vs {nd[k]}"
+    if len(od.get("values", [])) != len(nd["values"]):
+        return f"{len(od.get('values', []))} vs {len(nd['values'])} samples"
+    return "design values or base case content differ"
+
+
+def read_results(out_dir: str | Path):
+    """The labelled array file of a study as an ``xarray.Dataset`` (loaded into memory)."""
+    import xarray as xr
+
+    with xr.open_dataset(Path(out_dir) / NC_NAME, engine="h5netcdf") as ds:
+        return ds.load()
