@@ -3,27 +3,27 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
+from flexland.engine.exudyn.ffrf_testmodels import exudyn_reference_invariants
+
 from flexland.engine.exudyn.ffrf_invariants import (compute_invariants, fit_interface_rigid_motion,
                                                     modal_damping_matrix, restricted_basis, skew_stack)
 
 
-def test_skew_stack_matches_exudyn(rng):
-    from exudyn.rigidBodyUtilities import ComputeSkewMatrix
+@pytest.fixture(scope="module")
+def exudyn_reference(beam):
+    return exudyn_reference_invariants(beam)
 
+
+def test_skew_stack_matches_exudyn(rng, exudyn_reference):
+    ComputeSkewMatrix = exudyn_reference["skew_function"]
     v = rng.normal(size=12)
     V = rng.normal(size=(12, 3))
     assert np.array_equal(skew_stack(v), ComputeSkewMatrix(v))
     assert np.array_equal(skew_stack(V), ComputeSkewMatrix(V))
 
 
-def test_invariants_match_exudyn_interface(beam):
-    from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
-
-    fem = FEMinterface()
-    fem.nodes = {"Position": beam.nodes_m}
-    fem.massMatrix, fem.stiffnessMatrix = beam.mass_matrix, beam.stiffness_matrix
-    fem.modeBasis = {"matrix": beam.mode_basis, "type": "HCBmodes"}
-    cms = ObjectFFRFreducedOrderInterface(fem)
+def test_invariants_match_exudyn_interface(beam, exudyn_reference):
+    cms = exudyn_reference
     inv = compute_invariants(beam.nodes_m, beam.mass_matrix, beam.stiffness_matrix, beam.mode_basis)
     pairs = {"mass_reduced": "massMatrixReduced", "stiffness_reduced": "stiffnessMatrixReduced",
              "inertia_ref_kg_m2": "inertiaLocal", "center_of_mass_m": "chiU",
@@ -31,9 +31,9 @@ def test_invariants_match_exudyn_interface(beam):
              "mPhitTPsi": "mPhitTPsi", "mPhitTPsiTilde": "mPhitTPsiTilde",
              "mXRefTildePsi": "mXRefTildePsi", "mXRefTildePsiTilde": "mXRefTildePsiTilde"}
     for ours, theirs in pairs.items():
-        a, b = getattr(inv, ours), getattr(cms, theirs)
+        a, b = getattr(inv, ours), cms[theirs]
         assert np.abs(a - b).max() <= 1e-10 * max(np.abs(b).max(), 1e-12), ours
-    assert inv.mass_kg == pytest.approx(cms.totalMass, rel=1e-12)
+    assert inv.mass_kg == pytest.approx(float(cms["totalMass"]), rel=1e-12)
     assert inv.mass_kg == pytest.approx(beam.mass_kg, rel=1e-12)
 
 

@@ -15,7 +15,9 @@ from flexland.engine.exudyn.ffrf import (
     FlexibleBodyHandle,
     PreparedFlexibleBody,
     add_flexible_body,
+    add_state_sensors,
     configure_implicit_solver,
+    state_history,
 )
 from flexland.fem.reduced_body import ReducedBody
 
@@ -156,3 +158,98 @@ def run_dynamic(model: Model, end_time_s: float, step_size_s: float, **solver_kw
     return {"ok": bool(ok), "wall_s": wall, "steps": steps, "newton_iterations": solver.it.newtonStepsCount,
             "newton_per_step": solver.it.newtonStepsCount / steps, "jacobians": solver.it.newtonJacobiCount,
             "wall_per_sim_s": wall / end_time_s, "wall_per_step_s": wall / steps}
+
+
+def _zero_crossing_frequency_hz(t: np.ndarray, y: np.ndarray) -> float:
+    y = y - y.mean()
+    i = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    tc = t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])
+    return float((len(tc) - 1) / (tc[-1] - tc[0]))
+
+
+def cantilever_free_vibration(body: ReducedBody, *, tip_force_n=(0.0, 0.0, -50.0), periods: int = 6,
+                              steps_per_period: int = 400, basis: str = "restricted") -> dict:
+    """Release the cantilever from its static deflection under a tip force; measure the frequency of
+    the first frame-fixed mode from zero crossings of its modal amplitude (phi_1^T M_r q) and of the
+    tip displacement. Returns {"f_sim_hz", "f_tip_hz", "f_cb_hz"}."""
+    import scipy.linalg as sla
+
+    p_a = body.interface("end_a").reference_point_m
+    static = build_cantilever(body, p_a, force_n=tip_force_n, basis=basis)
+    solve_static(static)
+    q0 = np.asarray(static.mbs.GetNodeOutput(static.handle.modal_node, exu.OutputVariableType.Coordinates))
+    prep = static.handle.prepared
+    f_cb = float(prep.fixed_frame_frequencies_hz[0])
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    h = add_flexible_body(mbs, prep, initial_modal_coordinates=q0)
+    mg = _ground_marker(mbs, p_a)
+    mbs.AddObject(eii.GenericJoint(markerNumbers=[mg, h.marker("end_a")], constrainedAxes=[1] * 6,
+                                   visualization=eii.VGenericJoint(show=False)))
+    s_tip = mbs.AddSensor(eii.SensorMarker(markerNumber=h.marker("end_b"), storeInternal=True, writeToFile=False,
+                                           outputVariableType=exu.OutputVariableType.Position))
+    s_q = mbs.AddSensor(eii.SensorNode(nodeNumber=h.modal_node, storeInternal=True, writeToFile=False,
+                                       outputVariableType=exu.OutputVariableType.Coordinates))
+    mbs.Assemble()
+    s = exu.SimulationSettings()
+    configure_implicit_solver(s, end_time_s=periods / f_cb, step_size_s=1.0 / (steps_per_period * f_cb),
+                              spectral_radius=1.0)
+    if not mbs.SolveDynamic(s):
+        raise RuntimeError("cantilever free vibration did not finish")
+    inv = prep.invariants
+    _, phi = sla.eigh(inv.stiffness_reduced, inv.mass_reduced)
+    # the excited member of the (possibly degenerate) lowest pair: project on the span of modes with f ~ f1
+    lam_hz = prep.fixed_frame_frequencies_hz
+    span = phi[:, np.abs(lam_hz / lam_hz[0] - 1.0) < 1e-6]
+    q = np.asarray(mbs.GetSensorStoredData(s_q))
+    eta = q[:, 1:] @ inv.mass_reduced @ span  # modal amplitudes
+    eta_main = eta @ (eta[0] / np.linalg.norm(eta[0]))
+    tip = np.asarray(mbs.GetSensorStoredData(s_tip))
+    main = int(np.argmax(np.abs(tip_force_n)))
+    return {"f_sim_hz": _zero_crossing_frequency_hz(q[:, 0], eta_main),
+            "f_tip_hz": _zero_crossing_frequency_hz(tip[:, 0], tip[:, 1 + main]), "f_cb_hz": f_cb}
+
+
+def build_free_body(body: ReducedBody, *, position_m=(0, 0, 0), rotation_matrix=None, velocity_m_s=(0, 0, 0),
+                    gravity_m_s2=(0, 0, 0), damping_ratio=0.0, basis="restricted", force_interface: str | None = None,
+                    force_user_function=None) -> Model:
+    """A free-floating flexible body with state sensors; optionally a force ``force_user_function(t) -> (3,)``
+    (global, N) on an interface marker."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    h = add_flexible_body(mbs, body, position_m=position_m, rotation_matrix=rotation_matrix, velocity_m_s=velocity_m_s,
+                          gravity_m_s2=gravity_m_s2, damping_ratio=damping_ratio, basis=basis)
+    if force_interface is not None:
+        def uf(mbs, t, load_vector):
+            return [float(x) for x in force_user_function(t)]
+        mbs.AddLoad(eii.LoadForceVector(markerNumber=h.marker(force_interface), loadVector=[0.0, 0.0, 0.0],
+                                        loadVectorUserFunction=uf))
+    sensors = add_state_sensors(mbs, h)
+    mbs.Assemble()
+    return Model(sc, mbs, h, {"sensors": sensors})
+
+
+def solve_dynamic_history(model: Model, end_time_s: float, step_size_s: float, **solver_kw) -> dict:
+    """Solve and return ``state_history`` of the model's state sensors."""
+    s = exu.SimulationSettings()
+    configure_implicit_solver(s, end_time_s=end_time_s, step_size_s=step_size_s, **solver_kw)
+    if not model.mbs.SolveDynamic(s):
+        raise RuntimeError("dynamic solve did not finish")
+    return state_history(model.mbs, model.handle, model.info["sensors"])
+
+
+def exudyn_reference_invariants(body: ReducedBody) -> dict:
+    """exudyn's own ObjectFFRFreducedOrderInterface terms for ``body`` (slow, dense; small meshes only)."""
+    from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+    from exudyn.rigidBodyUtilities import ComputeSkewMatrix
+
+    fem = FEMinterface()
+    fem.nodes = {"Position": body.nodes_m}
+    fem.massMatrix, fem.stiffnessMatrix = body.mass_matrix, body.stiffness_matrix
+    fem.modeBasis = {"matrix": body.mode_basis, "type": "HCBmodes"}
+    cms = ObjectFFRFreducedOrderInterface(fem)
+    names = ("massMatrixReduced", "stiffnessMatrixReduced", "inertiaLocal", "chiU", "totalMass", "mPsiTildePsi",
+             "mPsiTildePsiTilde", "mPhitTPsi", "mPhitTPsiTilde", "mXRefTildePsi", "mXRefTildePsiTilde")
+    out = {n: np.asarray(getattr(cms, n)) for n in names}
+    out["skew_function"] = ComputeSkewMatrix
+    return out
