@@ -158,7 +158,7 @@ class DaskExecutor:
         if self._client is None:
             target = self._cluster if self._cluster is not None else self._address
             try:
-                self._client = self._distributed.Client(target, timeout="20s")
+                self._client = self._distributed.Client(target, timeout="10s")
             except (OSError, TimeoutError) as exc:
                 from flexland.errors import UserInputError
 

@@ -47,22 +47,37 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
     ``executor``: any object with ``__enter__/__exit__`` and ``map_unordered(fn, tasks)``
     (see :mod:`flexland.study.executors`); default from ``workers`` / ``scheduler``.
     """
-    from tqdm import tqdm
-
     t0 = time.perf_counter()
     executor = executor if executor is not None else make_executor(workers, scheduler)
-    store = StudyStore(out_dir)
-    done = store.open(spec)
-    if retry_failed:
-        done = store.forget_failed(done)
+    with executor:  # connects / starts first: a bad --scheduler writes nothing
+        store = StudyStore(out_dir)
+        done = store.open(spec)
+        if retry_failed:
+            done = store.forget_failed(done)
+        n = spec.design.n_samples
+        todo = [i for i in range(n) if i not in done]
+        n_run = _run_todo(spec, executor, store, done, todo, fn, progress)
+    out = StudyOutcome(Path(out_dir), done, n_run, time.perf_counter() - t0,
+                       getattr(executor, "name", type(executor).__name__),
+                       {"summary_csv": store.dir / "summary.csv",
+                        "results_nc": store.dir / "results.nc"})
+    if report:
+        from flexland.study.report import write_report
+
+        out.files.update(write_report(out, spec))
+    return out
+
+
+def _run_todo(spec, executor, store, done, todo, fn, progress) -> int:
+    from tqdm import tqdm
+
     n = spec.design.n_samples
-    todo = [i for i in range(n) if i not in done]
     bar = tqdm(total=n, initial=n - len(todo), file=sys.stderr, unit="sample",
                desc=f"sweep {spec.name}", disable=not progress, dynamic_ncols=True)
     n_run = 0
     try:
         if todo:
-            with executor, store:
+            with store:
                 for rec in executor.map_unordered(fn, make_tasks(spec, todo)):
                     ov = spec.sample_overrides(rec["sample"])
                     rec["inputs"] = {k: ov[k] for k in spec.design.keys}
@@ -75,12 +90,5 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
                         bar.set_postfix(failed=failed, refresh=False)
     finally:
         bar.close()
-        csv_path, nc_path = store.write_final(spec, done)  # partial (pending) if interrupted
-    out = StudyOutcome(Path(out_dir), done, n_run, time.perf_counter() - t0,
-                       getattr(executor, "name", type(executor).__name__),
-                       {"summary_csv": csv_path, "results_nc": nc_path})
-    if report:
-        from flexland.study.report import write_report
-
-        out.files.update(write_report(out, spec))
-    return out
+        store.write_final(spec, done)  # partial (status "pending") if interrupted
+    return n_run

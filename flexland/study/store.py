@@ -178,13 +178,13 @@ def _what_differs(old: dict, spec) -> str:
     new = describe(spec)
     for k, label in (("case", "base case"), ("model", "model"), ("fixed", "--set overrides")):
         if old.get(k) != new[k]:
-            return f"{label} differs"
+            return f"{label} differs: it has {old.get(k)}, this study {new[k]}"
     od, nd = old.get("design", {}), new["design"]
     for k in ("method", "keys", "seed"):
         if od.get(k) != nd[k]:
-            return f"design {k}: {od.get(k)} vs {nd[k]}"
+            return f"design {k}: it has {od.get(k)}, this study {nd[k]}"
     if len(od.get("values", [])) != len(nd["values"]):
-        return f"{len(od.get('values', []))} vs {len(nd['values'])} samples"
+        return f"it has {len(od.get('values', []))} samples, this study {len(nd['values'])}"
     return "design values or base case content differ"
 
 
