@@ -1,0 +1,62 @@
+"""Same seeds -> identical results on the local pool, in-process and on Dask distributed."""
+import sys
+
+import pytest
+
+from flexland.cli import main as cli
+from flexland.study import build_spec, run_study
+from flexland.study.executors import DaskExecutor, LocalExecutor
+
+from study_helpers import STUDIES, read_rows
+
+MC = str(STUDIES / "drop_rig_mc.toml")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as c:
+        yield c
+
+
+def test_local_pool_and_dask_give_identical_results(tmp_path, cluster, capsys):
+    common = ["sweep", "--study", MC, "--no-progress"]
+    assert cli(common + ["--workers", "2", "--out", str(tmp_path / "local")]) == 0
+    assert cli(common + ["--scheduler", cluster.scheduler_address,
+                         "--out", str(tmp_path / "dask")]) == 0
+    out = capsys.readouterr().out
+    assert "on local" in out and "on dask" in out
+    a, b = read_rows(tmp_path / "local" / "summary.csv"), read_rows(tmp_path / "dask" / "summary.csv")
+    assert len(a) == 24 and a == b            # every digit of inputs and metrics
+    assert all(r["status"] == "ok" for r in a)
+    seen = (tmp_path / "dask" / "journal.jsonl").read_text()
+    assert seen.count("\n") == 24
+
+
+def test_in_process_equals_pool_and_dask_executor_object(tmp_path, cluster):
+    spec = build_spec(study=MC, lhs=6, seed=11)
+    assert spec.design.method == "lhs"
+    serial = run_study(spec, tmp_path / "s", workers=0, progress=False, report=False)
+    pool = run_study(spec, tmp_path / "p", executor=LocalExecutor(2), progress=False,
+                     report=False)
+    from distributed import Client
+
+    with Client(cluster) as client:
+        dask = run_study(spec, tmp_path / "d", executor=DaskExecutor(client=client),
+                         progress=False, report=False)
+    for other in (pool, dask):
+        for i in range(6):
+            assert serial.records[i]["metrics"] == other.records[i]["metrics"]
+    assert read_rows(tmp_path / "s" / "summary.csv") == read_rows(tmp_path / "d" / "summary.csv")
+    pids = {r["worker_pid"] for r in pool.records.values()}
+    assert len(pids) >= 1 and serial.records[0]["worker_pid"] not in pids
+
+
+def test_scheduler_without_dask_is_one_clear_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)    # import fails as if not installed
+    rc = cli(["sweep", "--study", MC, "--scheduler", "tcp://127.0.0.1:8786",
+              "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "pip install 'dask[distributed]" in err
+    assert not (tmp_path / "o").exists()
