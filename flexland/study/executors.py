@@ -58,7 +58,7 @@ def metrics_from_summary(summary: dict) -> dict:
 
 def run_sample(task: Task) -> dict:
     """Run one sample; never raises. Returns {sample, status, reason, metrics, wall_time_s}."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         import dataclasses
 
@@ -74,6 +74,7 @@ def run_sample(task: Task) -> dict:
         rec = {"status": "failed", "reason": _one_line(exc), "metrics": {}}
     rec["sample"] = task.sample
     rec["wall_time_s"] = time.perf_counter() - t0
+    rec["cpu_time_s"] = time.process_time() - c0
     rec["worker_pid"] = os.getpid()
     return rec
 
