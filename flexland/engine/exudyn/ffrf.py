@@ -32,10 +32,12 @@ from flexland.engine.exudyn.ffrf_invariants import (
     FFRFInvariants,
     RestrictedBasis,
     compute_invariants,
+    fit_interface_rigid_motion,
     fixed_frame_frequencies_hz,
     full_basis,
     modal_damping_matrix,
     restricted_basis,
+    with_frame_payload,
 )
 from flexland.fem.reduced_body import ReducedBody
 
@@ -59,13 +61,23 @@ class PreparedFlexibleBody:
 
 
 def prepare_flexible_body(body: ReducedBody, *, damping_ratio=0.0, basis: str = "restricted",
-                          output_node_indices=(), interface_names=None) -> PreparedFlexibleBody:
-    """Compute invariants, the (restricted) basis and the modal damping matrix once."""
+                          output_node_indices=(), interface_names=None, frame_payload_mass_kg: float = 0.0,
+                          frame_payload_inertia_kg_m2=None) -> PreparedFlexibleBody:
+    """Compute invariants, the (restricted) basis and the modal damping matrix once.
+
+    frame_payload_*: a rigid mass clamped at the reference point of the FIRST interface (the
+    floating-frame interface), merged exactly into the rigid-body invariants (e.g. a carriage)."""
     if basis not in ("restricted", "full"):
         raise ValueError(f"basis must be 'restricted' or 'full', got {basis!r}")
     names = [i.name for i in body.interfaces] if interface_names is None else list(interface_names)
     interfaces = [body.interface(n) for n in names]
     inv = compute_invariants(body.nodes_m, body.mass_matrix, body.stiffness_matrix, body.mode_basis)
+    if frame_payload_mass_kg:
+        frame_itf = body.interfaces[0]
+        fit = fit_interface_rigid_motion(body.nodes_m, body.mode_basis, frame_itf.node_indices)
+        if np.abs(fit.translation).max() > 1e-12 or np.abs(fit.rotation).max() > 1e-12:
+            raise ValueError(f"interface {frame_itf.name!r} moves in the mode basis: it is not the frame interface")
+        inv = with_frame_payload(inv, frame_payload_mass_kg, fit.reference_point_m, frame_payload_inertia_kg_m2)
     if basis == "restricted":
         rb = restricted_basis(body.nodes_m, body.mode_basis, interfaces, output_node_indices)
     else:

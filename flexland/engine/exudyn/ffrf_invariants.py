@@ -17,7 +17,7 @@ FE mass matrix and hand exudyn a *restricted* basis that holds only the rows it 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -201,3 +201,18 @@ def full_basis(nodes_m: np.ndarray, psi: np.ndarray, interfaces) -> RestrictedBa
     itf_nodes = {i.name: np.asarray(i.node_indices, dtype=int) for i in interfaces}
     itf_w = {k: np.full(len(v), 1.0 / len(v)) for k, v in itf_nodes.items()}
     return RestrictedBasis(np.asarray(nodes_m, float), psi, itf_nodes, itf_w, {i: i for i in range(n)}, {})
+
+
+def with_frame_payload(inv: FFRFInvariants, mass_kg: float, point_m, inertia_kg_m2=None) -> FFRFInvariants:
+    """Merge a rigid payload (mass, centre ``point_m`` in the part frame, inertia about that centre)
+    that is clamped to the floating-frame interface (the one whose modal displacements are zero).
+
+    Exact: such a payload has no modal motion, so only mass, centre of mass and the frame inertia
+    change; all mode-coupling invariants stay. It replaces a separate rigid body plus a fixed joint
+    (saves the joint's algebraic equations and marker Jacobians in every Newton iteration)."""
+    p = np.asarray(point_m, dtype=float)
+    J = np.zeros((3, 3)) if inertia_kg_m2 is None else np.asarray(inertia_kg_m2, dtype=float)
+    m_new = inv.mass_kg + float(mass_kg)
+    com = (inv.mass_kg * inv.center_of_mass_m + mass_kg * p) / m_new
+    inertia = inv.inertia_ref_kg_m2 + mass_kg * (p @ p * np.eye(3) - np.outer(p, p)) + J
+    return replace(inv, mass_kg=m_new, center_of_mass_m=com, inertia_ref_kg_m2=inertia)
