@@ -31,6 +31,12 @@ def add_parser(sub):
     p.add_argument("--surface", action="append", default=[], metavar="RESPONSE[:FORM]",
                    help="fit a response surface (FORM nsf|quadratic|cubic, default nsf) of a "
                    "metric, e.g. peak_ground_force_n:nsf")
+    p.add_argument("--metric", action="append", default=[], metavar="MODE:CHANNEL",
+                   help="extra metric per sample, MODE min|max|absmax over a channel (all legs),"
+                   " e.g. min:stability_margin")
+    p.add_argument("--limit", action="append", default=[], metavar="METRIC<VALUE",
+                   help="design limit (acceptable region) for exceedance probabilities, e.g. "
+                   "'peak_accel_g<4' or 'max_stroke_m<=0.185'")
     p.add_argument("--retry-failed", action="store_true", help="on resume, rerun failed samples")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--out", required=True, help="output directory (rerun to resume)")
@@ -48,7 +54,8 @@ def main(args) -> int:
         raise UserInputError(f"--workers {args.workers}: expected >= 0")
     spec = build_spec(args.case, vary=args.vary, dists=args.dist, sets=args.sets, lhs=args.lhs,
                       mc=args.mc, seed=args.seed, study=args.study, model=args.model,
-                      sample_seed_key=args.sample_seed_key)
+                      sample_seed_key=args.sample_seed_key, metrics=args.metric,
+                      limits=args.limit)
     extra = []
     for text in args.surface:
         resp, _, form = text.partition(":")

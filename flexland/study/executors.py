@@ -20,6 +20,10 @@ from typing import Iterable, Iterator
 DASK_HINT = "pip install 'dask[distributed]>=2024.1'"
 
 
+EXTREMA = ("min", "max", "absmax")
+AUTO_CHANNEL_METRICS = (("min", "stability_margin"),)   # added when the channel exists
+
+
 @dataclass(frozen=True)
 class Task:
     sample: int
@@ -27,6 +31,7 @@ class Task:
     source_dir: str
     model: str
     overrides: dict
+    channel_metrics: tuple = ()     # ((mode, channel), ...): extra metrics "<mode>_<channel>"
 
 
 def _one_line(exc: BaseException) -> str:
@@ -56,6 +61,26 @@ def metrics_from_summary(summary: dict) -> dict:
     return out
 
 
+def channel_extrema(result, wanted) -> tuple[dict, dict]:
+    """``(mode, channel)`` → value over the channel, or over all its legs (``channel_N``)."""
+    values, units = {}, {}
+    for mode, name in tuple(wanted) + AUTO_CHANNEL_METRICS:
+        keys = [k for k in result.channels
+                if k == name or (k.startswith(name + "_") and k[len(name) + 1:].isdigit())]
+        metric = f"{mode}_{name}"
+        if not keys:
+            if (mode, name) in wanted:
+                values[metric] = float("nan")
+            continue
+        import numpy as np
+
+        arrs = [np.asarray(result.channels[k], float) for k in keys]
+        fn = {"min": np.min, "max": np.max, "absmax": lambda a: np.max(np.abs(a))}[mode]
+        values[metric] = float(fn([fn(a) for a in arrs]))
+        units[metric] = result.units.get(keys[0], "")
+    return values, units
+
+
 def run_sample(task: Task) -> dict:
     """Run one sample; never raises. Returns {sample, status, reason, metrics, wall_time_s}."""
     t0, c0 = time.perf_counter(), time.process_time()
@@ -68,8 +93,11 @@ def run_sample(task: Task) -> dict:
         case = load_case(task.case_raw, task.overrides)
         if hasattr(case, "source_dir"):
             case = dataclasses.replace(case, source_dir=task.source_dir)
-        _, summary = run_case(case, model=task.model)
-        rec = {"status": "ok", "reason": "", "metrics": metrics_from_summary(summary)}
+        result, summary = run_case(case, model=task.model)
+        metrics = metrics_from_summary(summary)
+        extra, units = channel_extrema(result, task.channel_metrics)
+        metrics.update(extra)
+        rec = {"status": "ok", "reason": "", "metrics": metrics, "units": units}
     except Exception as exc:  # a failed sample is data, not a crash
         rec = {"status": "failed", "reason": _one_line(exc), "metrics": {}}
     rec["sample"] = task.sample

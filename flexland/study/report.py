@@ -8,7 +8,8 @@ import numpy as np
 
 from flexland.errors import UserInputError
 from flexland.study.response_surface import fit_surface, plot_surface
-from flexland.study.store import METRIC_UNITS, _atomic_write_text, metric_names
+from flexland.study.stats import exceedance, plot_distributions
+from flexland.study.store import METRIC_UNITS, _atomic_write_text, metric_names, metric_units
 
 
 def surface_data(spec, records: dict, keys, response: str):
@@ -59,16 +60,28 @@ def write_report(outcome, spec) -> dict:
              f"- fixed overrides: `{json.dumps(spec.fixed)}`" if spec.fixed else "- fixed "
              "overrides: none", "", "## Varied keys", "", "| key | design |", "|---|---|"]
     lines += [f"| `{k}` | {spec.design.description.get(k, '')} |" for k in spec.design.keys]
-    lines += ["", "## Metrics over ok samples", "", "| metric | unit | min | mean | max |",
-              "|---|---|---|---|---|"]
+    ref = spec.reference
+    lines += ["", "## Metrics over ok samples", "",
+              "| metric | unit | min | p05 | median | mean | p95 | max | std |"
+              + (" reference |" if ref else ""),
+              "|---" * (9 + bool(ref)) + "|"]
     ok = [r for r in records.values() if r["status"] == "ok"]
+    units = metric_units(records.values())
+    columns = {}
     for m in metrics:
         v = np.array([r["wall_time_s"] if m == "wall_time_s" else r["metrics"].get(m, np.nan)
                       for r in ok], float)
         v = v[np.isfinite(v)]
-        if v.size:
-            lines.append(f"| {m} | {METRIC_UNITS.get(m, '')} | {v.min():.5g} | {v.mean():.5g} "
-                         f"| {v.max():.5g} |")
+        if not v.size:
+            continue
+        columns[m] = v
+        q = np.percentile(v, [5, 50, 95])
+        lines.append(f"| {m} | {units.get(m, '')} | {v.min():.5g} | {q[0]:.5g} | {q[1]:.5g} | "
+                     f"{v.mean():.5g} | {q[2]:.5g} | {v.max():.5g} | {v.std():.3g} |"
+                     + (f" {ref[m]:.5g} |" if m in ref else (" |" if ref else "")))
+    files = {}
+    if spec.limits or spec.design.method in ("mc", "lhs"):
+        files.update(_distribution_section(lines, spec, columns, outcome, units, out_dir))
     failed = sorted((i, r) for i, r in records.items() if r["status"] == "failed")
     if failed:
         lines += ["", f"## Failed samples ({len(failed)})", ""]
@@ -76,7 +89,6 @@ def write_report(outcome, spec) -> dict:
                   for i, r in failed[:20]]
         if len(failed) > 20:
             lines.append(f"- … {len(failed) - 20} more in summary.csv")
-    files = {}
     if spec.surfaces:
         fits = fit_study_surfaces(spec, records, out_dir, spec.surfaces)
         lines += ["", "## Response surfaces", ""]
@@ -97,3 +109,33 @@ def write_report(outcome, spec) -> dict:
     files["report_md"] = out_dir / "report.md"
     _atomic_write_text(files["report_md"], "\n".join(lines))
     return files
+
+
+def _distribution_section(lines, spec, columns, outcome, units, out_dir) -> dict:
+    """Exceedance probabilities of the design limits and the metric histograms."""
+    shown = [m for m in columns if m != "wall_time_s"]
+    limits = list(spec.limits)
+    stats = {"n_samples": spec.design.n_samples, "n_ok": outcome.n_ok,
+             "n_failed": outcome.n_failed, "limits": []}
+    lines += ["", "## Distributions and design limits", ""]
+    if limits:
+        lines += ["| limit (acceptable) | exceeded | P(exceed) | 95 % interval | "
+                  "P if failed samples exceed |", "|---|---|---|---|---|"]
+        for lim in limits:
+            if lim.metric not in columns:
+                lines.append(f"| {lim.text()} | metric not computed | | | |")
+                continue
+            e = exceedance(lim, columns[lim.metric], outcome.n_failed)
+            stats["limits"].append(e)
+            lines.append(f"| {e['limit']} | {e['n_exceed']} of {e['n_ok']} | "
+                         f"{e['p_exceed']:.4f} | {e['ci95'][0]:.4f}–{e['ci95'][1]:.4f} | "
+                         f"{e['p_exceed_if_failed']:.4f} |")
+        lines.append("")
+    fig = "distributions.png"
+    if shown:
+        plot_distributions({m: columns[m] for m in shown}, limits, out_dir / fig, units,
+                           spec.reference)
+        lines += [f"![metric distributions]({fig})", ""]
+    path = out_dir / "statistics.json"
+    _atomic_write_text(path, json.dumps(stats, indent=1))
+    return {"statistics_json": path, "distributions_png": out_dir / fig}

@@ -36,7 +36,8 @@ class StudyOutcome:
 
 def make_tasks(spec, samples) -> list[Task]:
     src = os.path.dirname(spec.case_path)
-    return [Task(i, spec.case_raw, src, spec.model, spec.sample_overrides(i)) for i in samples]
+    return [Task(i, spec.case_raw, src, spec.model, spec.sample_overrides(i),
+                 tuple(spec.channel_metrics)) for i in samples]
 
 
 def run_study(spec, out_dir, executor=None, workers: int | None = None,

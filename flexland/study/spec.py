@@ -20,6 +20,12 @@ Built from CLI strings (``--vary``, ``--dist``, ``--set``) and/or a study TOML f
     response = "peak_ground_force_n"
     form = "nsf"                       # nsf | quadratic | cubic
     keys = ["carriage.mass_kg", "drop.touchdown_velocity_m_s"]   # default: the varied keys
+    [metrics]                          # extra per-sample metrics "<mode>_<channel>" (all legs)
+    min = ["stability_margin"]         # also: max = [...], absmax = [...]
+    [limits]                           # acceptable regions -> exceedance probabilities
+    peak_accel_g = "< 4"
+    [reference]                        # a reference value per metric (report column)
+    peak_accel_g = 2.36
 
 Every key is checked against the case schema before anything runs (one-line error naming
 the argument and key, with a "did you mean").
@@ -61,6 +67,9 @@ class StudySpec:
     int_keys: frozenset = frozenset()    # varied keys whose case field is an integer
     surfaces: tuple[SurfaceSpec, ...] = ()
     name: str = "study"
+    channel_metrics: tuple = ()          # ((mode, channel), ...)
+    limits: tuple = ()                   # flexland.study.stats.Limit, post-processing only
+    reference: dict = field(default_factory=dict)
 
     def sample_overrides(self, i: int) -> dict:
         ov = dict(self.fixed)
@@ -71,7 +80,9 @@ class StudySpec:
     def fingerprint(self) -> str:
         """Identifies the study: base case content, model, fixed overrides and design."""
         blob = json.dumps({"case": self.case_raw, "model": self.model, "fixed": self.fixed,
-                           "design": self.design.fingerprint()}, sort_keys=True, default=repr)
+                           "design": self.design.fingerprint(),
+                           "channel_metrics": [list(m) for m in self.channel_metrics]},
+                          sort_keys=True, default=repr)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
@@ -213,18 +224,44 @@ def _check_endpoints(case_path: str, fixed: dict, key: str, lo: float, hi: float
 
 
 # ----------------------------------------------------------------------------- build
+def parse_metric(text: str, where: str = "--metric") -> tuple[str, str]:
+    from flexland.study.executors import EXTREMA
+
+    mode, _, chan = text.partition(":")
+    if mode not in EXTREMA or not chan.strip():
+        raise UserInputError(f"{where} {text!r}: expected MODE:CHANNEL with MODE one of "
+                             f"{', '.join(EXTREMA)} (e.g. min:stability_margin)")
+    return mode, chan.strip()
+
+
+def _post_from_toml(raw: dict, where: str):
+    from flexland.study.stats import parse_limit
+
+    metrics = []
+    for mode, chans in raw.get("metrics", {}).items():
+        for c in (chans if isinstance(chans, list) else [chans]):
+            metrics.append(parse_metric(f"{mode}:{c}", f"{where}: [metrics]"))
+    limits = [parse_limit(f"{k} {v}" if isinstance(v, str) else f"{k}{v}", f"{where}: [limits]")
+              for k, v in raw.get("limits", {}).items()]
+    ref = {k: float(v) for k, v in raw.get("reference", {}).items()}
+    return metrics, limits, ref
+
+
 def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | None = None,
                mc: int | None = None, seed: int | None = None, study: str | None = None,
-               model: str | None = None, sample_seed_key: str | None = None) -> StudySpec:
+               model: str | None = None, sample_seed_key: str | None = None,
+               metrics=(), limits=()) -> StudySpec:
     """Validate the arguments and build the study (nothing is run or written)."""
     from flexland.case import load_case, parse_override, read_toml, resolve_case_path
+    from flexland.study.stats import parse_limit
 
     tv, td, tset, tdesign, surfaces, tcase, tmodel = {}, {}, {}, {}, [], None, None
-    name = "study"
+    name, tmetrics, tlimits, reference = "study", [], [], {}
     if study:
         where = str(study)
         raw = read_toml(study)
-        unknown = set(raw) - {"case", "model", "design", "set", "vary", "dist", "surface", "name"}
+        unknown = set(raw) - {"case", "model", "design", "set", "vary", "dist", "surface", "name",
+                              "metrics", "limits", "reference"}
         if unknown:
             raise UserInputError(f"{where}: unknown key '{sorted(unknown)[0]}'")
         base = Path(study).resolve().parent
@@ -235,6 +272,7 @@ def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | N
         tset = dict(raw.get("set", {}))
         tv = {k: _vary_from_toml(k, v, where) for k, v in raw.get("vary", {}).items()}
         td = {k: _dist_from_toml(k, v, where) for k, v in raw.get("dist", {}).items()}
+        tmetrics, tlimits, reference = _post_from_toml(raw, where)
         for s in raw.get("surface", []):
             surfaces.append(SurfaceSpec(s.get("response", "peak_accel_g"), s.get("form", "nsf"),
                                         tuple(s.get("keys", ()))))
@@ -326,5 +364,7 @@ def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | N
         for k in s.keys:
             if k not in des.keys:
                 raise UserInputError(f"{study}: [[surface]] key '{k}' is not varied")
+    chan = tuple(dict.fromkeys(tuple(tmetrics) + tuple(parse_metric(m) for m in metrics)))
+    lims = tuple(tlimits) + tuple(parse_limit(x) for x in limits)
     return StudySpec(case_path, read_toml(case_path), model, fixed, des, frozenset(int_keys),
-                     tuple(surfaces), name)
+                     tuple(surfaces), name, chan, lims, reference)

@@ -43,6 +43,12 @@ def metric_names(records) -> list[str]:
     return [k for k in METRIC_UNITS if k != "wall_time_s"] + extra + ["wall_time_s"]
 
 
+def metric_units(records) -> dict:
+    units = {m: u for r in records for m, u in r.get("units", {}).items()}
+    units.update(METRIC_UNITS)
+    return units
+
+
 class StudyStore:
     def __init__(self, out_dir: str | Path):
         self.dir = Path(out_dir)
@@ -127,8 +133,9 @@ class StudyStore:
                 table[i, j] = np.nan if v is None else float(v)
         inputs = np.array([[float(spec.sample_overrides(i)[k]) for k in keys]
                            for i in range(n)]).reshape(n, len(keys))
+        units = metric_units(records.values())
         csv_path = self._write_csv(keys, inputs, metrics, table, status, reason)
-        nc_path = self._write_nc(spec, keys, inputs, metrics, table, status, reason)
+        nc_path = self._write_nc(spec, keys, inputs, metrics, table, status, reason, units)
         return csv_path, nc_path
 
     def _write_csv(self, keys, inputs, metrics, table, status, reason) -> Path:
@@ -144,7 +151,7 @@ class StudyStore:
         _atomic_write_text(path, buf.getvalue())
         return path
 
-    def _write_nc(self, spec, keys, inputs, metrics, table, status, reason) -> Path:
+    def _write_nc(self, spec, keys, inputs, metrics, table, status, reason, units) -> Path:
         import xarray as xr
 
         n = len(status)
@@ -152,7 +159,7 @@ class StudyStore:
         ds["inputs"] = (("sample", "key"), inputs, {"long_name": "varied case keys (SI units "
                                                     "as named)"})
         for j, m in enumerate(metrics):
-            ds[m] = ("sample", table[:, j], {"units": METRIC_UNITS.get(m, "")})
+            ds[m] = ("sample", table[:, j], {"units": units.get(m, "")})
         ds["status"] = ("sample", np.array(status, dtype=str), {"flag_values": "ok failed pending"})
         ds["reason"] = ("sample", np.array(reason, dtype=str))
         ds.attrs.update({"case": spec.case_path, "model": spec.model,

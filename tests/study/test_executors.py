@@ -1,4 +1,5 @@
 """Same seeds -> identical results on the local pool, in-process and on Dask distributed."""
+import json
 import sys
 
 import pytest
@@ -32,6 +33,12 @@ def test_local_pool_and_dask_give_identical_results(tmp_path, cluster, capsys):
     assert all(r["status"] == "ok" for r in a)
     seen = (tmp_path / "dask" / "journal.jsonl").read_text()
     assert seen.count("\n") == 24
+    st = json.loads((tmp_path / "local" / "statistics.json").read_text())
+    assert [x["limit"] for x in st["limits"]] == ["peak_accel_g < 4", "peak_strut_force_n < 180000",
+                                                 "max_stroke_m <= 0.185"]
+    n_high = sum(float(r["peak_accel_g"]) >= 4 for r in a)
+    assert st["limits"][0]["n_exceed"] == n_high and st["limits"][0]["n_ok"] == 24
+    assert (tmp_path / "local" / "distributions.png").stat().st_size > 10_000
 
 
 def test_in_process_equals_pool_and_dask_executor_object(tmp_path, cluster):
