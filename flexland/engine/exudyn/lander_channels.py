@@ -1,0 +1,86 @@
+"""Lander channels and energy balance from stored sensor data (numpy post-processing)."""
+from __future__ import annotations
+
+import numpy as np
+
+from flexland.engine.exudyn import runner
+from flexland.physics import contact, friction, oleo
+from flexland.systems import rlv_lander as sysdef
+
+
+def _cumtrapz(y, t):
+    return np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])
+
+
+def leg_states(mbs, sens, i: int, extended_length_m: float) -> dict:
+    """Stroke, rate, contact penetration and sole velocity of leg i from its sensors."""
+    key = f"leg{i}"
+    t, dist = runner.sensor_values(mbs, sens[(key, "dist")])
+    _, d = runner.sensor_values(mbs, sens[(key, "bdisp")])
+    _, vrel = runner.sensor_values(mbs, sens[(key, "bvel")])
+    _, cd = runner.sensor_values(mbs, sens[(key, "cdisp")])
+    _, cv = runner.sensor_values(mbs, sens[(key, "cvel")])
+    length = dist[:, 0]
+    length_t = np.einsum("ij,ij->i", d, vrel) / length
+    return {"t": t, "stroke": extended_length_m - length, "stroke_rate": -length_t,
+            "gap": cd[:, 2], "gap_rate": cv[:, 2], "slide_velocity": cv[:, :2]}
+
+
+def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
+    bp, gp, fp = case.buffer.params(), case.ground.params(), case.friction.params()
+    g = case.touchdown.gravity_m_s2
+    chans: dict = {}
+    power = 0.0
+    potential = 0.0
+    t = None
+    for i, leg in enumerate(handles["legs"]):
+        st = leg_states(mbs, sens, i, leg["layout"]["extended_length_m"])
+        t = st["t"]
+        s, sd = st["stroke"], st["stroke_rate"]
+        runner.check_finite(f"stroke_{i + 1}", t, s, case.buffer.air_height_m,
+                            "likely cause: the buffer crushed its gas column (stroke beyond H0)")
+        pen, pen_rate = -st["gap"], -st["gap_rate"]
+        normal = contact.impact_force_n(pen, pen_rate, gp)
+        speed = np.linalg.norm(st["slide_velocity"], axis=1)
+        mu = np.abs(friction.friction_coefficient(speed, fp))
+        n = i + 1
+        chans[f"strut_force_{n}"] = oleo.buffer_force_n(s, sd, bp)
+        chans[f"stroke_{n}"] = s
+        chans[f"stroke_rate_{n}"] = sd
+        chans[f"ground_force_{n}"] = normal
+        chans[f"friction_force_{n}"] = mu * normal
+        potential = potential + (oleo.air_spring_energy_j(s, bp) + oleo.end_stop_energy_j(s, bp)
+                                 + contact.impact_elastic_energy_j(pen, gp))
+        power = power + (oleo.buffer_dissipated_power_w(sd, bp)
+                         + (normal - contact.impact_elastic_force_n(pen, gp)) * pen_rate
+                         + mu * normal * speed)
+    for key in ("strut_force", "stroke", "ground_force"):
+        chans[key] = chans[f"{key}_1"]
+    _, acc = runner.sensor_values(mbs, sens["rocket_acc"])
+    chans["accel"] = acc[:, 2]
+    kinetic = 0.0
+    for j, part in enumerate(sens["_parts"]):
+        if part.node is None:
+            continue
+        _, pos = runner.sensor_values(mbs, sens[(j, "pos")])
+        _, vel = runner.sensor_values(mbs, sens[(j, "vel")])
+        _, om = runner.sensor_values(mbs, sens[(j, "omega")])
+        jm = part.inertia_local_kg_m2
+        kinetic = kinetic + 0.5 * part.mass_kg * np.einsum("ij,ij->i", vel, vel) \
+            + 0.5 * np.einsum("ij,jk,ik->i", om, jm, om)
+        potential = potential + part.mass_kg * g * pos[:, 2]
+        if j == 0:
+            rocket_pos, rocket_vel = pos, vel
+    _, rmat = runner.sensor_values(mbs, sens["rocket_rot"])
+    chans["vehicle_height"] = rocket_pos[:, 2]
+    chans["vehicle_vertical_velocity"] = rocket_vel[:, 2]
+    chans["vehicle_horizontal_displacement"] = np.linalg.norm(
+        rocket_pos[:, :2] - rocket_pos[0, :2], axis=1)
+    chans["vehicle_tilt"] = np.arccos(np.clip(rmat[:, 8], -1.0, 1.0))
+    dissipated = _cumtrapz(power, t)
+    total = kinetic + potential + dissipated
+    chans["energy_kinetic"] = kinetic
+    chans["energy_potential"] = potential
+    chans["energy_dissipated"] = dissipated
+    chans["energy_error"] = total - total[0]
+    return t, {k: chans[k] for k in sysdef.CHANNEL_UNITS}

@@ -1,0 +1,204 @@
+"""Seed-000 rocket lander in exudyn: rigid 5.2 t vehicle on four inverted legs.
+
+Per leg (paper Sec. 1.3): main strut (outer cylinder) on a revolute joint to the rocket; the
+piston rod on a cylindrical joint to the strut, carrying the buffer force (eqs 1-5) along the
+joint axis (SpringDamper between strut lower end and rod end, compiled symbolic law); a
+revolute joint rod-footpad; the auxiliary beam spherical to the rocket and fixed to the
+footpad; footpad-ground contact eq 6 with friction eq 7 (CartesianSpringDamper).
+
+Redundancy: every leg closes one loop rocket-strut-rod-footpad/aux-rocket with joint
+freedoms revolute 1 + cylindrical 2 + revolute 1 + spherical 3 = 7 against 6 loop
+equations: mobility 1 (the stroke) with all 17 constraint equations independent, so unlike
+ADAMS (which drops redundant equations silently) no joint needs relaxing; the constraint
+Jacobian rank is checked in tests/lander (10 DOF = 6 vehicle + 4 strokes, 0 redundant).
+The joints take rigid markers from :mod:`lander_parts`, so the main strut and the auxiliary
+beam can be swapped for flexible bodies with the same interface names (``model="flexible"``).
+"""
+from __future__ import annotations
+
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
+
+from flexland.engine.exudyn import runner
+from flexland.engine.exudyn.lander_forces import add_buffer, add_ground_contact
+from flexland.engine.exudyn.lander_parts import (Part, add_rigid_part, disc_inertia,
+                                                 frame_from_axis, rod_inertia)
+from flexland.errors import UserInputError
+from flexland.results import Result
+from flexland.systems import rlv_lander as sysdef
+
+DIVERGENCE_HINT = ("likely cause: a stiffness too high for simulation.step_s (ground "
+                   "contact, end stops), a stroke beyond the gas column, or a leg folding "
+                   "through its singular position")
+
+_CYLINDRICAL = [1, 1, 0, 1, 1, 0]  # joint z = strut axis: free slide and spin
+
+
+def leg_layout(case: sysdef.LanderCase, i: int, rot: np.ndarray, trans: np.ndarray) -> dict:
+    """World points and directions of leg i (0..3) at touchdown (buffer at free-fall stroke)."""
+    lg = case.leg
+    geo = sysdef.leg_plane_geometry(case)
+    s0 = sysdef.free_fall_stroke_m(case.buffer.params())
+    e_r, e_z = sysdef.radial_unit(i), np.array([0.0, 0.0, 1.0])
+    th = np.radians(lg.strut_angle_deg)
+    u_v = np.sin(th) * e_r - np.cos(th) * e_z
+    a_v = geo["A"][0] * e_r + geo["A"][1] * e_z
+    b_v = geo["B"][0] * e_r + geo["B"][1] * e_z
+    outer_len = lg.strut_length_m - 0.5 * lg.piston_rod_length_m
+    c_v = a_v + outer_len * u_v
+    f_v = a_v + (lg.strut_length_m - s0) * u_v
+
+    def w(p):
+        return rot @ p + trans
+
+    return {
+        "A": w(a_v), "B": w(b_v), "C": w(c_v), "F": w(f_v),
+        "sole": w(f_v - lg.footpad_height_m * e_z),
+        "pad_centre": w(f_v - 0.5 * lg.footpad_height_m * e_z),
+        "u": rot @ u_v, "e_r": rot @ e_r, "e_t": rot @ np.cross(e_z, e_r), "e_z": rot @ e_z,
+        "outer_length_m": outer_len, "s0_m": s0,
+        "extended_length_m": float(np.linalg.norm(f_v - c_v)) + s0,
+    }
+
+
+def _rigid_leg_parts(mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
+    lg = case.leg
+    u = lay["u"]
+    strut_rot = frame_from_axis(u, lay["e_r"])
+    parts = {
+        "strut": add_rigid_part(
+            mbs, f"strut_{i + 1}", mass_kg=lg.strut_mass_kg,
+            inertia_kg_m2=rod_inertia(lg.strut_mass_kg, lay["outer_length_m"],
+                                      lg.strut_outer_radius_m, thin_wall=True),
+            com_m=lay["A"] + 0.5 * lay["outer_length_m"] * u, rotation=strut_rot,
+            velocity_m_s=velocity, gravity_m_s2=gravity,
+            interfaces={"hinge": lay["A"], "buffer": lay["C"]}),
+        "piston": add_rigid_part(
+            mbs, f"piston_{i + 1}", mass_kg=lg.piston_mass_kg,
+            inertia_kg_m2=rod_inertia(lg.piston_mass_kg, lg.piston_rod_length_m,
+                                      0.5 * lg.strut_outer_radius_m, thin_wall=False),
+            com_m=lay["F"] - 0.5 * lg.piston_rod_length_m * u, rotation=strut_rot,
+            velocity_m_s=velocity, gravity_m_s2=gravity,
+            interfaces={"head": lay["C"], "pad": lay["F"]}),
+    }
+    aux_axis = lay["F"] - lay["B"]
+    parts["aux_beam"] = add_rigid_part(
+        mbs, f"aux_beam_{i + 1}", mass_kg=lg.aux_beam_mass_kg,
+        inertia_kg_m2=rod_inertia(lg.aux_beam_mass_kg, float(np.linalg.norm(aux_axis)),
+                                  0.5 * lg.strut_outer_radius_m, thin_wall=True),
+        com_m=0.5 * (lay["B"] + lay["F"]), rotation=frame_from_axis(aux_axis, lay["e_z"]),
+        velocity_m_s=velocity, gravity_m_s2=gravity,
+        interfaces={"rocket": lay["B"], "pad": lay["F"]})
+    parts["footpad"] = add_rigid_part(
+        mbs, f"footpad_{i + 1}", mass_kg=lg.footpad_mass_kg,
+        inertia_kg_m2=disc_inertia(lg.footpad_mass_kg, lg.footpad_radius_m, lg.footpad_height_m),
+        com_m=lay["pad_centre"], rotation=frame_from_axis(lay["e_z"], lay["e_r"]),
+        velocity_m_s=velocity, gravity_m_s2=gravity,
+        interfaces={"joint": lay["F"], "aux": lay["F"], "sole": lay["sole"]})
+    return parts
+
+
+def _leg_parts(model: str):
+    if model == "rigid":
+        return _rigid_leg_parts
+    if model == "flexible":
+        try:
+            from flexland.engine.exudyn.lander_flexible import flexible_leg_parts
+        except ImportError as exc:
+            raise UserInputError(f"--model flexible for rlv_lander: not built yet ({exc})") from None
+        return flexible_leg_parts
+    raise UserInputError(f"--model {model!r}: expected 'rigid' or 'flexible'")
+
+
+def build(case: sysdef.LanderCase, model: str = "rigid"):
+    """Return (SystemContainer, mbs, handles) with parts, legs' connectors and layouts."""
+    make_leg = _leg_parts(model)
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    td = case.touchdown
+    gravity = np.array([0.0, 0.0, -td.gravity_m_s2])
+    velocity = np.array([td.horizontal_velocity_m_s, 0.0, -td.vertical_velocity_m_s])
+    rot, trans = sysdef.vehicle_pose(case)
+    bp, gp, fp = case.buffer.params(), case.ground.params(), case.friction.params()
+    path = case.simulation.force_path
+    keep: list = []
+    ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
+    layouts = [leg_layout(case, i, rot, trans) for i in range(sysdef.N_LEGS)]
+    v = case.vehicle
+    rocket_if = {}
+    for i, lay in enumerate(layouts):
+        rocket_if[f"A{i + 1}"], rocket_if[f"B{i + 1}"] = lay["A"], lay["B"]
+    rocket = add_rigid_part(
+        mbs, "rocket", mass_kg=case.body_mass_kg(),
+        inertia_kg_m2=np.diag([v.inertia_xx_kg_m2, v.inertia_yy_kg_m2, v.inertia_zz_kg_m2]),
+        com_m=rot @ np.array([0.0, 0.0, v.cg_height_m]) + trans, rotation=rot,
+        velocity_m_s=velocity, gravity_m_s2=gravity, interfaces=rocket_if)
+    legs = []
+    for i, lay in enumerate(layouts):
+        parts = make_leg(mbs, case, lay, velocity, gravity, i)
+        mk = {k: p.markers for k, p in parts.items()}
+        mbs.CreateRevoluteJoint(itemNumbers=[rocket.markers[f"A{i + 1}"], mk["strut"]["hinge"]],
+                                position=[], axis=list(lay["e_t"]), show=False)
+        mbs.CreateGenericJoint(itemNumbers=[mk["strut"]["buffer"], mk["piston"]["head"]],
+                               position=[], rotationMatrixAxes=frame_from_axis(lay["u"], lay["e_r"]),
+                               constrainedAxes=_CYLINDRICAL, show=False)
+        mbs.CreateRevoluteJoint(itemNumbers=[mk["piston"]["pad"], mk["footpad"]["joint"]],
+                                position=[], axis=list(lay["e_t"]), show=False)
+        mbs.CreateGenericJoint(itemNumbers=[mk["footpad"]["aux"], mk["aux_beam"]["pad"]],
+                               position=[], constrainedAxes=[1] * 6, show=False)
+        mbs.CreateSphericalJoint(itemNumbers=[rocket.markers[f"B{i + 1}"], mk["aux_beam"]["rocket"]],
+                                 position=[], show=False)
+        buf = add_buffer(mbs, mk["strut"]["buffer"], mk["piston"]["pad"],
+                         lay["extended_length_m"], bp, path, keep)
+        con = add_ground_contact(mbs, ground, lay["sole"], mk["footpad"]["sole"], gp, fp, path, keep)
+        legs.append({"parts": parts, "buffer": buf, "contact": con, "layout": lay})
+    return sc, mbs, {"rocket": rocket, "legs": legs, "keep": keep, "ground": ground}
+
+
+def _sensor(mbs, store, key, **kw):
+    kind = kw.pop("kind")
+    item = (eii.SensorNode if kind == "node" else eii.SensorObject)(storeInternal=True, **kw)
+    store[key] = mbs.AddSensor(item)
+
+
+def add_sensors(mbs, handles) -> dict:
+    ov = exu.OutputVariableType
+    sens: dict = {}
+    parts = [handles["rocket"]] + [p for leg in handles["legs"] for p in leg["parts"].values()]
+    for j, part in enumerate(parts):
+        if part.node is None:
+            continue
+        for name, var in (("pos", ov.Position), ("vel", ov.Velocity),
+                          ("omega", ov.AngularVelocityLocal)):
+            _sensor(mbs, sens, (j, name), kind="node", nodeNumber=part.node, outputVariableType=var)
+    rn = handles["rocket"].node
+    _sensor(mbs, sens, "rocket_acc", kind="node", nodeNumber=rn, outputVariableType=ov.Acceleration)
+    _sensor(mbs, sens, "rocket_rot", kind="node", nodeNumber=rn, outputVariableType=ov.RotationMatrix)
+    for i, leg in enumerate(handles["legs"]):
+        for name, var in (("dist", ov.Distance), ("bdisp", ov.Displacement), ("bvel", ov.Velocity)):
+            _sensor(mbs, sens, (f"leg{i}", name), kind="object", objectNumber=leg["buffer"],
+                    outputVariableType=var)
+        for name, var in (("cdisp", ov.Displacement), ("cvel", ov.Velocity)):
+            _sensor(mbs, sens, (f"leg{i}", name), kind="object", objectNumber=leg["contact"],
+                    outputVariableType=var)
+    sens["_parts"] = parts
+    return sens
+
+
+def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: bool = False) -> Result:
+    sc, mbs, handles = build(case, model)
+    sens = add_sensors(mbs, handles)
+    mbs.Assemble()
+    settings = runner.make_settings(case.simulation, progress=progress)
+    settings.linearSolverType = exu.LinearSolverType.EigenSparse
+    info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
+    from flexland.engine.exudyn.lander_channels import channels_from_sensors
+
+    t, chans = channels_from_sensors(mbs, case, handles, sens)
+    meta = {"engine": "exudyn", "exudyn_version": exu.GetVersionString(), "model": model,
+            "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
+            "solver": case.simulation.solver, "body_mass_kg": case.body_mass_kg(),
+            "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
+    del handles["keep"]
+    return Result(t, chans, dict(sysdef.CHANNEL_UNITS), meta)

@@ -1,0 +1,271 @@
+"""Seed-000 rocket lander: 5.2 t vehicle on four inverted legs (case schema, geometry, channels).
+
+Frames: world z up, ground plane z = 0. The *vehicle frame* has its z along the rocket axis and
+its origin on the axis in the base plane (the rocket's aft end); leg i (1..4) lies in the
+vertical plane at azimuth (i - 1) * 90 deg, leg 1 along +x. Per leg (paper Sec. 1.3):
+
+    rocket --revolute(A)-- main strut (outer cylinder) --cylindrical(axis A-F)-- piston rod
+    piston rod --revolute(F)-- footpad --fixed-- auxiliary beam --spherical(B)-- rocket
+
+Both revolute axes are normal to the leg plane. Loop mobility (Grübler): joint freedoms
+1 + 2 + 1 + 3 = 7, minus 6 loop equations = 1 (the stroke); the rank check in the tests
+confirms no redundant constraint, so no joint needs relaxing (see the engine module).
+
+Touchdown (t = 0): the lowest footpad touches the ground, every body moves down at the
+vertical touchdown velocity (horizontal velocity along +x), buffers at their free-fall
+equilibrium (gas preload held by the extension stop). The landing form is realised by
+rotating the vehicle by ``pitch_deg`` about a horizontal axis: 1-2-1 about the axis normal to
+leg 1's plane (leg 1 first, legs 2 and 4 together, leg 3 last), 2-2 about the axis normal to
+the bisector of legs 1 and 2 (legs 1 and 2 first, then 3 and 4).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from flexland.case import quantity, section
+from flexland.physics import oleo
+from flexland.physics.friction import FrictionParams
+from flexland.systems.drop_rig import Buffer, Ground, Simulation
+
+N_LEGS = 4
+LANDING_FORMS = ("all_legs", "1-2-1", "2-2")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Vehicle:
+    total_mass_kg: float = quantity(5200.0, gt=0, doc="Table 1: rocket weight incl. legs")
+    inertia_xx_kg_m2: float = quantity(gt=0, doc="rocket body (without legs) about its CG")
+    inertia_yy_kg_m2: float = quantity(gt=0)
+    inertia_zz_kg_m2: float = quantity(gt=0, doc="about the rocket axis")
+    cg_height_m: float = quantity(gt=0, doc="rocket body CG above the base plane")
+    radius_m: float = quantity(gt=0, doc="rocket body radius (drawing, checks)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Leg:
+    """Geometry in the leg plane, vehicle frame; identical for the four legs."""
+
+    strut_hinge_radius_m: float = quantity(gt=0, doc="revolute rocket-strut (A) from the axis")
+    strut_hinge_height_m: float = quantity(doc="A above the base plane")
+    strut_length_m: float = quantity(gt=0, doc="A to the footpad revolute F, buffer extended")
+    strut_angle_deg: float = quantity(gt=0, lt=80, doc="main strut A-F from the vehicle axis")
+    aux_hinge_radius_m: float = quantity(gt=0, doc="spherical rocket-aux beam (B) from the axis")
+    aux_hinge_height_m: float = quantity(doc="B above the base plane")
+    footpad_radius_m: float = quantity(gt=0, doc="footpad disc radius")
+    footpad_height_m: float = quantity(gt=0, doc="revolute F above the footpad sole")
+    piston_rod_length_m: float = quantity(gt=0, doc="rod from F into the outer cylinder")
+    strut_outer_radius_m: float = quantity(gt=0)
+    strut_mass_kg: float = quantity(gt=0, doc="outer cylinder + locked sleeves")
+    piston_mass_kg: float = quantity(gt=0, doc="piston + rod")
+    footpad_mass_kg: float = quantity(gt=0)
+    aux_beam_mass_kg: float = quantity(gt=0)
+    # flexible model (--model flexible): CB/FFRF parts replacing strut and auxiliary beam
+    strut_part: str = quantity("", doc="part file of the main strut")
+    aux_beam_part: str = quantity("", doc="part file of the auxiliary beam")
+    n_modes: int = quantity(8, ge=0, le=200, doc="fixed-interface CB modes per part")
+    damping_ratio: float = quantity(0.02, ge=0, lt=1, doc="modal damping of flexible parts")
+
+    def validate(self) -> str | None:
+        if self.aux_hinge_height_m >= self.strut_hinge_height_m:
+            return (f"key 'leg.aux_hinge_height_m' = {self.aux_hinge_height_m!r}: expected < "
+                    f"leg.strut_hinge_height_m ({self.strut_hinge_height_m!r}) (inverted leg)")
+        if self.piston_rod_length_m >= 0.8 * self.strut_length_m:
+            return (f"key 'leg.piston_rod_length_m' = {self.piston_rod_length_m!r}: expected < "
+                    f"0.8 * leg.strut_length_m ({self.strut_length_m!r})")
+        return None
+
+    def leg_mass_kg(self) -> float:
+        return self.strut_mass_kg + self.piston_mass_kg + self.footpad_mass_kg + self.aux_beam_mass_kg
+
+
+@dataclass(frozen=True, kw_only=True)
+class Friction:
+    """Seed 000 eq 7 (ADAMS STEP friction), footpad on the cement floor."""
+
+    static_coefficient: float = quantity(gt=0, le=2.0)
+    dynamic_coefficient: float = quantity(gt=0, le=2.0)
+    static_transition_velocity_m_s: float = quantity(gt=0)
+    dynamic_transition_velocity_m_s: float = quantity(gt=0)
+
+    def validate(self) -> str | None:
+        if self.dynamic_transition_velocity_m_s <= self.static_transition_velocity_m_s:
+            return ("key 'friction.dynamic_transition_velocity_m_s' = "
+                    f"{self.dynamic_transition_velocity_m_s!r}: expected > "
+                    f"friction.static_transition_velocity_m_s ({self.static_transition_velocity_m_s!r})")
+        if self.dynamic_coefficient > self.static_coefficient:
+            return (f"key 'friction.dynamic_coefficient' = {self.dynamic_coefficient!r}: expected "
+                    f"<= friction.static_coefficient ({self.static_coefficient!r})")
+        return None
+
+    def params(self) -> FrictionParams:
+        return FrictionParams(self.static_coefficient, self.dynamic_coefficient,
+                              self.static_transition_velocity_m_s,
+                              self.dynamic_transition_velocity_m_s)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Touchdown:
+    vertical_velocity_m_s: float = quantity(2.0, ge=0, lt=20, doc="downward at touchdown")
+    horizontal_velocity_m_s: float = quantity(0.0, gt=-20, lt=20, doc="along +x (leg 1)")
+    pitch_deg: float = quantity(0.0, ge=0, le=15, doc="vehicle tilt realising the landing form")
+    landing_form: str = quantity("all_legs", choices=LANDING_FORMS)
+    gravity_m_s2: float = quantity(9.81, ge=0, lt=100)
+
+    def validate(self) -> str | None:
+        if self.landing_form == "all_legs" and self.pitch_deg != 0.0:
+            return (f"key 'touchdown.pitch_deg' = {self.pitch_deg!r}: expected 0 for "
+                    "landing_form 'all_legs' (use '1-2-1' or '2-2' for a tilted touchdown)")
+        if self.landing_form != "all_legs" and self.pitch_deg <= 0.0:
+            return (f"key 'touchdown.pitch_deg' = {self.pitch_deg!r}: expected > 0 for "
+                    f"landing_form {self.landing_form!r}")
+        return None
+
+
+@dataclass(frozen=True, kw_only=True)
+class LanderCase:
+    system: str = quantity(choices=("rlv_lander",))
+    vehicle: Vehicle = None  # type: ignore[assignment]
+    leg: Leg = None  # type: ignore[assignment]
+    buffer: Buffer = None  # type: ignore[assignment]
+    ground: Ground = None  # type: ignore[assignment]
+    friction: Friction = None  # type: ignore[assignment]
+    touchdown: Touchdown = section(Touchdown)
+    simulation: Simulation = section(Simulation)
+    name: str = quantity("rlv_lander")
+    description: str = quantity("")
+    source_dir: str = quantity("", doc="set by the loader: directory of the case file")
+
+    def validate(self) -> str | None:
+        for key in ("vehicle", "leg", "buffer", "ground", "friction"):
+            if getattr(self, key) is None:
+                return f"missing key '{key}'"
+        if self.body_mass_kg() <= 0:
+            return (f"key 'vehicle.total_mass_kg' = {self.vehicle.total_mass_kg!r}: expected > "
+                    f"the four legs' mass ({N_LEGS * self.leg.leg_mass_kg():g} kg)")
+        if self.simulation.output_step_s < self.simulation.step_s:
+            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
+                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
+        geo = leg_plane_geometry(self)
+        if geo["pad_joint_z_m"] - self.leg.footpad_height_m >= -0.05:
+            return (f"key 'leg.strut_length_m' = {self.leg.strut_length_m!r}: the footpad sole "
+                    "must lie at least 0.05 m below the base plane (engine clearance)")
+        return None
+
+    def body_mass_kg(self) -> float:
+        """Rocket body alone: the Table 1 total minus the four legs."""
+        return self.vehicle.total_mass_kg - N_LEGS * self.leg.leg_mass_kg()
+
+
+# --- geometry (pure numpy, shared by engines and tests) ---------------------------------
+
+def leg_plane_geometry(case: LanderCase, stroke_m: float = 0.0) -> dict:
+    """Leg points in the (radial r, height z) plane of the vehicle frame at buffer stroke
+    ``stroke_m`` (0 = fully extended)."""
+    lg = case.leg
+    th = np.radians(lg.strut_angle_deg)
+    a = np.array([lg.strut_hinge_radius_m, lg.strut_hinge_height_m])
+    f = a + (lg.strut_length_m - stroke_m) * np.array([np.sin(th), -np.cos(th)])
+    b = np.array([lg.aux_hinge_radius_m, lg.aux_hinge_height_m])
+    return {"A": a, "F": f, "B": b, "pad_joint_z_m": float(f[1]),
+            "footprint_radius_m": float(f[0]), "aux_length_m": float(np.linalg.norm(f - b))}
+
+
+def leg_azimuth_rad(i: int) -> float:
+    """Leg i = 0..3 (leg No. i+1)."""
+    return i * np.pi / 2.0
+
+
+def _rotation(axis, angle_rad) -> np.ndarray:
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle_rad) * k + (1 - np.cos(angle_rad)) * k @ k
+
+
+def vehicle_pose(case: LanderCase) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation R and translation t (world = R @ vehicle + t) at touchdown: the lowest
+    footpad sole point (pad centre) at z = 0."""
+    td = case.touchdown
+    if td.landing_form == "1-2-1":
+        axis = np.array([0.0, 1.0, 0.0])  # +rotation about +y lowers leg 1 (+x)
+    elif td.landing_form == "2-2":
+        axis = np.array([-1.0, 1.0, 0.0])  # lowers the bisector of legs 1 (+x) and 2 (+y)
+    else:
+        axis = np.array([0.0, 1.0, 0.0])
+    rot = _rotation(axis, np.radians(td.pitch_deg))
+    soles = np.array([rot @ sole for sole in pad_sole_points_vehicle(case)])
+    t = np.array([0.0, 0.0, -soles[:, 2].min()])
+    return rot, t
+
+
+def pad_sole_points_vehicle(case: LanderCase) -> list[np.ndarray]:
+    """Footpad sole centres (vehicle frame) at the free-fall stroke, i.e. at touchdown."""
+    geo = leg_plane_geometry(case, free_fall_stroke_m(case.buffer.params()))
+    out = []
+    for i in range(N_LEGS):
+        e = radial_unit(i)
+        out.append(e * geo["F"][0] + np.array([0, 0, geo["F"][1] - case.leg.footpad_height_m]))
+    return out
+
+
+def radial_unit(i: int) -> np.ndarray:
+    az = leg_azimuth_rad(i)
+    return np.array([np.cos(az), np.sin(az), 0.0])
+
+
+def free_fall_stroke_m(p: oleo.OleoParams) -> float:
+    """Buffer stroke where gas preload and extension stop balance (F_b(s, 0) = 0, s < 0)."""
+    s = 0.0
+    for _ in range(50):
+        f = float(oleo.buffer_force_n(s, 0.0, p))
+        df = (float(oleo.buffer_force_n(s + 1e-7, 0.0, p)) - f) / 1e-7
+        s -= f / df
+        if abs(f) < 1e-6:
+            break
+    return s
+
+
+def static_strut_ratio(case: LanderCase) -> float:
+    """Strut axial load per unit vertical footpad load in the leg plane (two-force members)."""
+    geo = leg_plane_geometry(case)
+    u_fa = (geo["A"] - geo["F"]) / np.linalg.norm(geo["A"] - geo["F"])
+    u_fb = (geo["B"] - geo["F"]) / np.linalg.norm(geo["B"] - geo["F"])
+    mat = np.column_stack([u_fa, u_fb])
+    c_strut, _ = np.linalg.solve(mat, np.array([0.0, 1.0]))
+    return float(c_strut)
+
+
+# --- channels ---------------------------------------------------------------------------
+
+def _leg_channels():
+    units = {}
+    for i in range(1, N_LEGS + 1):
+        units[f"strut_force_{i}"] = "N"  # buffer axial force, compression positive
+        units[f"stroke_{i}"] = "m"  # buffer compression
+        units[f"stroke_rate_{i}"] = "m/s"
+        units[f"ground_force_{i}"] = "N"  # vertical footpad contact force
+        units[f"friction_force_{i}"] = "N"  # horizontal footpad force magnitude
+    return units
+
+
+CHANNEL_UNITS = {
+    "accel": "m/s^2",  # rocket body vertical acceleration, positive up
+    "strut_force": "N", "stroke": "m", "ground_force": "N",  # = leg 1 (touches first)
+    **_leg_channels(),
+    "vehicle_height": "m",  # rocket body CG height above the ground
+    "vehicle_vertical_velocity": "m/s",
+    "vehicle_horizontal_displacement": "m",  # |CG horizontal displacement|
+    "vehicle_tilt": "rad",  # angle of the rocket axis from the vertical
+    "energy_kinetic": "J",
+    "energy_potential": "J",  # gravity + gas + end stops + ground elastic
+    "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction
+    "energy_error": "J",  # total - initial
+}
+
+
+def initial_energy_j(case: LanderCase) -> float:
+    """Kinetic energy of the whole vehicle at touchdown (the energy-balance scale)."""
+    td = case.touchdown
+    v2 = td.vertical_velocity_m_s**2 + td.horizontal_velocity_m_s**2
+    return 0.5 * case.vehicle.total_mass_kg * v2
