@@ -1,0 +1,298 @@
+"""Measured campaigns: a directory with ``campaign.toml`` plus CSV files (DESIGN.md).
+
+Time-series runs::
+
+    case = "drop_rig"                  # case name in cases/ or a path relative to the campaign
+    [sensors]                          # optional: what is known per channel
+    accel = {lowpass_hz = 300}         # a known sensor low-pass (Butterworth, order 2)
+    stroke = {gain_known = true}       # trust the gauge calibration (no gain nuisance)
+    [analysis]                         # optional: lowpass_hz (comparison filter), window_s,
+                                       # max_offset_s, fit_step_s
+    [[run]]
+    file = "run_01.csv"                # columns: time [s], then any subset of the channels
+    role = "calibrate"                 # or "validate"
+    [run.condition]
+    "drop.touchdown_velocity_m_s" = 2.0
+
+Peak-only runs (a peaks table, e.g. a paper's test table) replace ``file`` by ``peaks``::
+
+    [[run]]
+    name = "all_legs"
+    role = "calibrate"
+    peaks = {peak_accel_g = 2.91, peak_strut_force_n = 0.988e5, max_stroke_m = 0.0998}
+
+or name a CSV table at top level: ``peaks_file = "peaks.csv"`` with columns ``name, role``,
+peak keys, and condition columns (any column with a ``.`` in its name is a dotted case key).
+Peak keys: ``peak_<channel>_<unit>`` / ``max_<channel>_<unit>`` with unit ``g``, ``n``,
+``m``, ``m_s2`` and channel optionally suffixed by a leg number (``peak_strut_force_1_n``).
+``peaks_uncertainty`` (relative, default 0.03) states the 1-sigma uncertainty of table peaks.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from flexland.case import load_case, read_toml, resolve_case_path
+from flexland.errors import UserInputError
+
+G0 = 9.80665
+ROLES = ("calibrate", "validate")
+BASE_CHANNELS = ("accel", "strut_force", "stroke", "ground_force", "stroke_rate")
+PEAK_UNITS = {"g": G0, "n": 1.0, "m": 1.0, "m_s2": 1.0}
+_PEAK_RE = re.compile(r"^(peak|max)_(?P<ch>[a-z_]+?)(?P<leg>_\d+)?_(?P<unit>g|n|m_s2|m)$")
+_TOP_KEYS = {"case", "description", "run", "sensors", "analysis", "peaks_file", "peaks_uncertainty",
+             "notes", "name"}
+_RUN_KEYS = {"file", "role", "condition", "name", "peaks", "notes"}
+_SENSOR_KEYS = {"lowpass_hz", "gain_known", "order"}
+
+
+@dataclass
+class Run:
+    name: str
+    role: str
+    condition: dict
+    time_s: np.ndarray | None = None  # None for a peak-only run
+    channels: dict = field(default_factory=dict)  # channel -> samples (SI)
+    peaks: dict = field(default_factory=dict)  # peak key -> value in the key's unit
+    source: str = ""
+
+    @property
+    def is_peaks(self) -> bool:
+        return self.time_s is None
+
+
+@dataclass
+class Campaign:
+    directory: Path
+    case_source: str
+    runs: list
+    sensors: dict
+    analysis: dict
+    peaks_uncertainty: float = 0.03
+    description: str = ""
+
+    def by_role(self, role: str) -> list:
+        return [r for r in self.runs if r.role == role]
+
+    def case_for(self, run: Run, extra: dict | None = None):
+        """The run's case: campaign case + run condition + extra overrides (e.g. a cause)."""
+        ov = dict(run.condition)
+        ov.update(extra or {})
+        return load_case(self.case_source, ov)
+
+
+def parse_peak_key(key: str) -> tuple[str, str, float] | None:
+    """``peak_accel_g`` -> ("accel", "max", G0): channel, mode, unit scale to SI."""
+    m = _PEAK_RE.match(key)
+    if not m or m.group("ch") not in BASE_CHANNELS:
+        return None
+    ch = m.group("ch") + (m.group("leg") or "")
+    return ch, "max", PEAK_UNITS[m.group("unit")]
+
+
+def _known_channel(name: str) -> bool:
+    base = re.sub(r"_\d+$", "", name)
+    return base in BASE_CHANNELS
+
+
+def _load_csv(path: Path) -> tuple[np.ndarray, dict]:
+    """Read a time-series CSV; one-line errors name the file, line and column."""
+    if not path.is_file():
+        raise UserInputError(f"{path}: file not found")
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    rows = [r for r in rows if r and any(c.strip() for c in r)]
+    if not rows:
+        raise UserInputError(f"{path}: empty file (expected a header 'time,<channels>' and data rows)")
+    header = [h.strip() for h in rows[0]]
+    if not header or header[0] not in ("time", "time_s"):
+        raise UserInputError(f"{path}: line 1: first column must be 'time' [s], got {header[0]!r}")
+    for j, h in enumerate(header[1:], start=2):
+        if not _known_channel(h):
+            raise UserInputError(f"{path}: line 1, column {j}: unknown channel {h!r} "
+                                 f"(expected one of {', '.join(BASE_CHANNELS)}, optionally _<leg>)")
+        if header.count(h) > 1:
+            raise UserInputError(f"{path}: line 1, column {j}: duplicated channel {h!r}")
+    if len(header) < 2:
+        raise UserInputError(f"{path}: line 1: no channel columns after 'time'")
+    if len(rows) < 11:
+        raise UserInputError(f"{path}: only {len(rows) - 1} data rows (expected at least 10)")
+    data = np.empty((len(rows) - 1, len(header)))
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise UserInputError(f"{path}: line {i}: {len(row)} values, header has {len(header)}")
+        for j, cell in enumerate(row):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise UserInputError(f"{path}: line {i}, column '{header[j]}': "
+                                     f"not a number: {cell.strip()!r}") from None
+            if not math.isfinite(v):
+                raise UserInputError(f"{path}: line {i}, column '{header[j]}': "
+                                     f"{cell.strip()!r} (NaN/inf not allowed)")
+            data[i - 2, j] = v
+    dt = np.diff(data[:, 0])
+    bad = np.flatnonzero(dt <= 0)
+    if bad.size:
+        i = int(bad[0]) + 3  # line of the second sample of the offending pair
+        kind = "duplicated" if dt[bad[0]] == 0 else "non-monotonic"
+        raise UserInputError(f"{path}: line {i}, column 'time': {kind} time "
+                             f"{data[bad[0] + 1, 0]!r} after {data[bad[0], 0]!r}")
+    return data[:, 0].copy(), {h: data[:, j].copy() for j, h in enumerate(header) if j > 0}
+
+
+def _check_condition(where: str, case_source: str, cond) -> dict:
+    if not isinstance(cond, dict):
+        raise UserInputError(f"{where}: 'condition' must be a table of dotted case keys")
+    flat = _flatten(cond)
+    try:
+        load_case(case_source, flat)
+    except UserInputError as exc:
+        raise UserInputError(f"{where}: condition: {exc}") from None
+    return flat
+
+
+def _flatten(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def _check_peaks(where: str, peaks) -> dict:
+    if not isinstance(peaks, dict) or not peaks:
+        raise UserInputError(f"{where}: 'peaks' must be a non-empty table like {{peak_accel_g = 2.9}}")
+    out = {}
+    for k, v in peaks.items():
+        if parse_peak_key(k) is None:
+            raise UserInputError(f"{where}: unknown peak key {k!r} (expected e.g. peak_accel_g, "
+                                 f"peak_strut_force_n, max_stroke_m)")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise UserInputError(f"{where}: peak {k!r} = {v!r}: expected a finite number")
+        out[k] = float(v)
+    return out
+
+
+def _role(where: str, role) -> str:
+    if role not in ROLES:
+        raise UserInputError(f"{where}: role {role!r}: expected one of {', '.join(ROLES)}")
+    return role
+
+
+def _load_peaks_table(path: Path, case_source: str) -> list:
+    if not path.is_file():
+        raise UserInputError(f"{path}: file not found")
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    if len(rows) < 2:
+        raise UserInputError(f"{path}: empty peaks table (expected header name,role,<peaks>)")
+    header = [h.strip() for h in rows[0]]
+    for col in ("name", "role"):
+        if col not in header:
+            raise UserInputError(f"{path}: line 1: missing column {col!r}")
+    for j, h in enumerate(header, start=1):
+        if h in ("name", "role", "notes") or "." in h:
+            continue
+        if parse_peak_key(h) is None:
+            raise UserInputError(f"{path}: line 1, column {j}: unknown peak key {h!r}")
+    runs = []
+    for i, row in enumerate(rows[1:], start=2):
+        where = f"{path}: line {i}"
+        if len(row) != len(header):
+            raise UserInputError(f"{where}: {len(row)} values, header has {len(header)}")
+        rec = dict(zip(header, (c.strip() for c in row)))
+        peaks, cond = {}, {}
+        for h, cell in rec.items():
+            if h in ("name", "role", "notes") or cell == "":
+                continue
+            try:
+                v = float(cell)
+            except ValueError:
+                raise UserInputError(f"{where}, column '{h}': not a number: {cell!r}") from None
+            if not math.isfinite(v):
+                raise UserInputError(f"{where}, column '{h}': {cell!r} (NaN/inf not allowed)")
+            (cond if "." in h else peaks)[h] = v
+        cond = _check_condition(where, case_source, cond)
+        runs.append(Run(rec["name"], _role(where, rec["role"]), cond,
+                        peaks=_check_peaks(where, peaks), source=str(path)))
+    return runs
+
+
+def load_campaign(directory: str | Path) -> Campaign:
+    """Read and validate a campaign directory; raise UserInputError (one line) when bad."""
+    d = Path(directory)
+    toml = d / "campaign.toml"
+    if not d.is_dir():
+        raise UserInputError(f"{d}: campaign directory not found")
+    raw = read_toml(toml)
+    for k in raw:
+        if k not in _TOP_KEYS:
+            raise UserInputError(f"{toml}: unknown key {k!r} (expected {', '.join(sorted(_TOP_KEYS))})")
+    if "case" not in raw or not isinstance(raw["case"], str):
+        raise UserInputError(f"{toml}: missing key 'case' (a case name or case file path)")
+    case_source = raw["case"]
+    rel = d / case_source
+    if case_source.endswith(".toml") and rel.is_file():
+        case_source = str(rel)
+    try:
+        resolve_case_path(case_source)
+        load_case(case_source)
+    except UserInputError as exc:
+        raise UserInputError(f"{toml}: key 'case': {exc}") from None
+    sensors = raw.get("sensors", {})
+    for ch, spec in sensors.items():
+        if not _known_channel(ch):
+            raise UserInputError(f"{toml}: [sensors]: unknown channel {ch!r}")
+        if not isinstance(spec, dict) or any(k not in _SENSOR_KEYS for k in spec):
+            raise UserInputError(f"{toml}: [sensors].{ch}: expected a table with keys "
+                                 f"{', '.join(sorted(_SENSOR_KEYS))}")
+    analysis = raw.get("analysis", {})
+    for k in analysis:
+        if k not in ("lowpass_hz", "window_s", "max_offset_s", "fit_step_s"):
+            raise UserInputError(f"{toml}: [analysis]: unknown key {k!r}")
+    runs = []
+    seen = set()
+    for i, spec in enumerate(raw.get("run", []), start=1):
+        where = f"{toml}: run {i}"
+        if not isinstance(spec, dict):
+            raise UserInputError(f"{where}: expected a [[run]] table")
+        for k in spec:
+            if k not in _RUN_KEYS:
+                raise UserInputError(f"{where}: unknown key {k!r} (expected {', '.join(sorted(_RUN_KEYS))})")
+        role = _role(where, spec.get("role", "calibrate"))
+        cond = _check_condition(where, case_source, spec.get("condition", {}))
+        if "file" in spec and "peaks" in spec:
+            raise UserInputError(f"{where}: give either 'file' or 'peaks', not both")
+        if "file" in spec:
+            path = d / spec["file"]
+            t, chans = _load_csv(path)
+            name = spec.get("name", Path(spec["file"]).stem)
+            run = Run(name, role, cond, t, chans, source=str(path))
+        elif "peaks" in spec:
+            name = spec.get("name", f"run_{i:02d}")
+            run = Run(name, role, cond, peaks=_check_peaks(where, spec["peaks"]), source=str(toml))
+        else:
+            raise UserInputError(f"{where}: missing key 'file' (time series) or 'peaks' (peak table)")
+        runs.append(run)
+    if "peaks_file" in raw:
+        runs += _load_peaks_table(d / raw["peaks_file"], case_source)
+    for r in runs:
+        if r.name in seen:
+            raise UserInputError(f"{toml}: duplicated run name {r.name!r}")
+        seen.add(r.name)
+    if not runs:
+        raise UserInputError(f"{toml}: no runs (expected [[run]] tables or peaks_file)")
+    if not any(r.role == "calibrate" for r in runs):
+        raise UserInputError(f"{toml}: no run with role 'calibrate' (nothing to fit on)")
+    unc = raw.get("peaks_uncertainty", 0.03)
+    if isinstance(unc, bool) or not isinstance(unc, (int, float)) or not 0 < unc < 1:
+        raise UserInputError(f"{toml}: peaks_uncertainty = {unc!r}: expected a number in (0, 1)")
+    return Campaign(d, case_source, runs, sensors, analysis, float(unc), raw.get("description", ""))

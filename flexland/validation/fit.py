@@ -1,0 +1,224 @@
+"""Model evaluation against a campaign and bounded multi-start fits of one cause.
+
+For a parameter vector the evaluator simulates every run of a role, filters the model like
+the data and profiles out the nuisances (per-run trigger offset, per-channel gauge gains);
+the residual vector it returns is what ``scipy.optimize.least_squares`` minimises.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from flexland.api import simulate
+from flexland.errors import SimulationDiverged, UserInputError
+from flexland.metrics import peak
+from flexland.validation import align
+from flexland.validation.campaign import parse_peak_key
+
+PEAK_REF = align.NOISE_REF  # peak residuals are scaled to look like time samples
+
+
+@dataclass
+class Settings:
+    lowpass_hz: float = align.DEFAULT_LOWPASS_HZ
+    window_s: float = 0.45
+    max_offset_s: float = align.DEFAULT_MAX_OFFSET_S
+    fixed_gains: frozenset = frozenset()
+    fit_step_s: float = 1e-4  # integration/output step of fit simulations (filtered
+    # channels change < 0.1 % of their range vs the 5e-5 s reference step)
+    max_nfev: int = 25
+    n_starts: int = 2
+
+
+def settings_for(campaign) -> Settings:
+    a = campaign.analysis
+    durations = []
+    for r in campaign.runs:
+        if not r.is_peaks:
+            durations.append(float(r.time_s[-1] - r.time_s[0]))
+    window = min(a.get("window_s", 0.45), 0.45, *(d - 0.08 for d in durations)) if durations else 0.45
+    fixed = frozenset(c for c, s in campaign.sensors.items() if s.get("gain_known"))
+    return Settings(float(a.get("lowpass_hz", align.DEFAULT_LOWPASS_HZ)), max(window, 0.05),
+                    float(a.get("max_offset_s", align.DEFAULT_MAX_OFFSET_S)), fixed,
+                    float(a.get("fit_step_s", 1e-4)))
+
+
+@dataclass
+class Evaluation:
+    residuals: np.ndarray  # all normalised residuals (time series, peaks, gain prior)
+    offsets_s: dict  # run name -> touchdown time in data time
+    gains: dict
+    run_errors: dict  # run name -> mean NRMSE over channels (or mean |rel peak error|)
+    traces: dict = field(default_factory=dict)  # run name -> model traces (kept on request)
+    failed: bool = False
+
+    @property
+    def error(self) -> float:
+        return float(np.mean(list(self.run_errors.values()))) if self.run_errors else float("nan")
+
+
+class Evaluator:
+    def __init__(self, campaign, settings: Settings):
+        self.campaign = campaign
+        self.settings = settings
+        self.cache: dict = {}
+        self.n_sims = 0
+        self.sim_time_s = 0.0
+        nominal = {}
+        self.prepared = {}
+        for run in campaign.runs:
+            if run.is_peaks:
+                continue
+            tr = self._traces(run, {}, list(run.channels))
+            nominal[run.name] = tr
+            self.prepared[run.name] = align.prepare_run(run, tr, settings.lowpass_hz,
+                                                        settings.window_s, settings.max_offset_s)
+        self.nominal = nominal
+
+    # -- simulation ------------------------------------------------------------------
+    def _case(self, run, overrides: dict):
+        base = self.campaign.case_for(run)
+        step = max(base.simulation.step_s, self.settings.fit_step_s)
+        ov = {"simulation.end_time_s": self.settings.window_s + self.settings.max_offset_s + 0.03,
+              "simulation.step_s": step,
+              "simulation.output_step_s": max(base.simulation.output_step_s, step)}
+        ov.update(overrides)
+        return self.campaign.case_for(run, ov)
+
+    def _result(self, run, overrides: dict):
+        case = self._case(run, overrides)
+        t0 = time.perf_counter()
+        res = simulate(case)
+        self.sim_time_s += time.perf_counter() - t0
+        self.n_sims += 1
+        return case, res
+
+    def _traces(self, run, overrides: dict, channels) -> dict:
+        case, res = self._result(run, overrides)
+        return align.model_traces(res, channels, self.settings.lowpass_hz, self.campaign.sensors,
+                                  case.drop.gravity_m_s2)
+
+    def _peaks(self, run, overrides: dict) -> dict:
+        _, res = self._result(run, dict(overrides, **{"simulation.end_time_s": 0.6}))
+        out = {}
+        for key in run.peaks:
+            ch, _, unit = parse_peak_key(key)
+            out[key] = peak(res.time_s, res.channels[ch])[0] / unit
+        return out
+
+    # -- evaluation ------------------------------------------------------------------
+    def evaluate(self, cause, values: dict | None, role: str = "calibrate", gains=None,
+                 keep_traces: bool = False) -> Evaluation:
+        runs = self.campaign.by_role(role)
+        series = [r for r in runs if not r.is_peaks]
+        traces, rds = [], []
+        try:
+            for run in series:
+                ov = cause.overrides(self.campaign.case_for(run), values) if cause else {}
+                traces.append(self._traces(run, ov, list(self.prepared[run.name].y)))
+                rds.append(self.prepared[run.name])
+            peaks = {}
+            for run in runs:
+                if run.is_peaks:
+                    ov = cause.overrides(self.campaign.case_for(run), values) if cause else {}
+                    peaks[run.name] = self._peaks(run, ov)
+        except (SimulationDiverged, UserInputError, FloatingPointError, RuntimeError):
+            return self._failed(runs)
+        parts, offsets, errors = [], {}, {}
+        g = dict(gains or {})
+        if series:
+            res, offs, g, prior = align.profile_nuisance(rds, traces, self.settings.fixed_gains,
+                                                         gains)
+            for rd, r, o in zip(rds, res, offs):
+                if not np.all(np.isfinite(r)):
+                    return self._failed(runs)
+                parts.append(r)
+                offsets[rd.name] = o
+                n_ch = len(rd.y)
+                errors[rd.name] = float(np.mean([np.sqrt(np.mean(c ** 2))
+                                                 for c in np.split(r, n_ch)]))
+            parts.append(prior)
+        unc = self.campaign.peaks_uncertainty
+        for run in runs:
+            if run.is_peaks:
+                rel = np.array([peaks[run.name][k] / v - 1.0 for k, v in run.peaks.items()])
+                parts.append(rel / unc * (PEAK_REF if series else 1.0))
+                errors[run.name] = float(np.mean(np.abs(rel)))
+        ev = Evaluation(np.concatenate(parts) if parts else np.zeros(0), offsets, g, errors)
+        if keep_traces:
+            ev.traces = dict(zip([r.name for r in series], traces))
+        return ev
+
+    def _failed(self, runs) -> Evaluation:
+        n = sum(sum(len(v) for v in self.prepared[r.name].y.values()) if not r.is_peaks
+                else len(r.peaks) for r in runs)
+        n += len({c for r in runs if not r.is_peaks for c in self.prepared[r.name].y}
+                 - set(self.settings.fixed_gains))
+        return Evaluation(np.full(n, 10.0), {}, {}, {r.name: 10.0 for r in runs}, failed=True)
+
+
+def fit_cause(ev: Evaluator, cause, features: dict, log=None) -> dict:
+    """Bounded multi-start least squares of ``cause`` on the calibrate runs."""
+    case0 = ev.campaign.case_for(ev.campaign.by_role("calibrate")[0])
+    k = len(cause.params)
+    starts = cause.starts(features, case0, n_grid=3 if k <= 2 else 2)
+    t0 = time.perf_counter()
+    cache: dict = {}
+
+    def fun(u):
+        key = tuple(np.round(u, 12))
+        if key not in cache:
+            vals = {p.name: p.value(x) for p, x in zip(cause.params, u)}
+            cache[key] = ev.evaluate(cause, vals)
+        return cache[key].residuals
+
+    screened = sorted(starts, key=lambda u: float(np.sum(fun(np.asarray(u, float)) ** 2)))
+    best = None
+    for u0 in screened[: ev.settings.n_starts]:
+        sol = least_squares(fun, np.asarray(u0, float), bounds=(0.0, 1.0), method="trf",
+                            diff_step=2e-3, x_scale=1.0, max_nfev=ev.settings.max_nfev,
+                            xtol=1e-6, ftol=1e-8)
+        if best is None or sol.cost < best.cost:
+            best = sol
+    u = best.x
+    values = {p.name: p.value(x) for p, x in zip(cause.params, u)}
+    cal = ev.evaluate(cause, values, "calibrate", keep_traces=True)
+    out = {"cause": cause.id, "params": values, "unit_params": [float(x) for x in u],
+           "rss": float(np.sum(cal.residuals ** 2)), "calibrate": cal,
+           "n_params": k, "n_evaluations": len(cache), "n_starts": len(starts),
+           "wall_time_s": time.perf_counter() - t0}
+    if ev.campaign.by_role("validate"):
+        out["validate"] = ev.evaluate(cause, values, "validate", gains=cal.gains, keep_traces=True)
+    at_bound = [p.name for p, x in zip(cause.params, u) if x < 1e-3 or x > 1 - 1e-3]
+    out["at_bound"] = at_bound
+    return out
+
+
+def integrated_autocorr(res_segments) -> float:
+    """Mean integrated autocorrelation time (samples) of residual segments: n / tau is the
+    effective number of independent residuals for the information criteria."""
+    taus = []
+    for r in res_segments:
+        r = np.asarray(r, float) - np.mean(r)
+        if len(r) < 8 or not np.any(r):
+            continue
+        f = np.fft.rfft(r, 2 * len(r))
+        ac = np.fft.irfft(f * np.conj(f))[: len(r)]
+        ac /= ac[0]
+        neg = np.flatnonzero(ac <= 0)
+        cut = int(neg[0]) if neg.size else len(r)
+        taus.append(max(1.0, 1.0 + 2.0 * float(np.sum(ac[1:cut]))))
+    return float(np.median(taus)) if taus else 1.0
+
+
+def information_criteria(rss: float, n: int, k: int, n_eff: float, sigma2: float | None = None):
+    """BIC/AIC. Unknown noise: n_eff ln(RSS/n) + k ln(n_eff); known: RSS/sigma2 + k ln n."""
+    if sigma2 is not None:
+        chi2 = rss / sigma2
+        return chi2 + k * math.log(max(n, 2)), chi2 + 2 * k
+    ll = n_eff * math.log(max(rss, 1e-300) / n)
+    return ll + k * math.log(max(n_eff, 2.0)), ll + 2 * k
