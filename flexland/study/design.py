@@ -17,13 +17,14 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
 from flexland.errors import UserInputError
 
-DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"),
-                 "truncnormal": ("mean", "std", "low", "high")}
+DISTRIBUTIONS = MappingProxyType({"uniform": ("low", "high"), "normal": ("mean", "std"),
+                                  "truncnormal": ("mean", "std", "low", "high")})
 
 
 @dataclass(frozen=True)

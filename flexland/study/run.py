@@ -75,7 +75,7 @@ def _run_todo(spec, executor, store, done, todo, fn, progress) -> int:
     n = spec.design.n_samples
     bar = tqdm(total=n, initial=n - len(todo), file=sys.stderr, unit="sample",
                desc=f"sweep {spec.name}", disable=not progress, dynamic_ncols=True)
-    n_run = 0
+    n_run, failed = 0, sum(r["status"] == "failed" for r in done.values())
     try:
         if todo:
             with store:
@@ -86,7 +86,7 @@ def _run_todo(spec, executor, store, done, todo, fn, progress) -> int:
                     done[rec["sample"]] = rec
                     n_run += 1
                     bar.update(1)
-                    failed = sum(r["status"] == "failed" for r in done.values())
+                    failed += rec["status"] == "failed"
                     if failed:
                         bar.set_postfix(failed=failed, refresh=False)
     finally:

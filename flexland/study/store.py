@@ -2,8 +2,9 @@
 
 ``DIR/study.json``   what the study is (base case, model, fixed overrides, design, fingerprint);
                      written once, before any sample runs.
-``DIR/journal.jsonl`` one JSON line per finished sample, flushed and fsync'ed as it lands, so
-                     a killed study loses at most the samples that were running.
+``DIR/journal.jsonl`` one JSON line per finished sample, flushed to the OS as it lands (a
+                     killed study loses at most the samples that were running) and fsync'ed
+                     at least once a second and on close (a power cut loses <= 1 s).
 ``DIR/summary.csv``  one row per sample: ``sample``, ``status``, the varied keys, metrics,
                      ``reason`` (rebuilt from the journal, written atomically).
 ``DIR/results.nc``   the same as a labelled array file (xarray → NetCDF4/HDF5 via h5netcdf):
@@ -16,15 +17,17 @@ import csv
 import json
 import math
 import os
+import time
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
 from flexland.errors import UserInputError
 
-METRIC_UNITS = {"peak_accel_g": "g", "peak_strut_force_n": "N", "max_stroke_m": "m",
-                "peak_ground_force_n": "N", "energy_error": "1 (of impact energy)",
-                "wall_time_s": "s"}
+METRIC_UNITS = MappingProxyType({"peak_accel_g": "g", "peak_strut_force_n": "N",
+                                 "max_stroke_m": "m", "peak_ground_force_n": "N",
+                                 "energy_error": "1 (of impact energy)", "wall_time_s": "s"})
 JOURNAL, STUDY, CSV_NAME, NC_NAME = "journal.jsonl", "study.json", "summary.csv", "results.nc"
 
 
@@ -45,14 +48,16 @@ def metric_names(records) -> list[str]:
 
 def metric_units(records) -> dict:
     units = {m: u for r in records for m, u in r.get("units", {}).items()}
-    units.update(METRIC_UNITS)
+    units.update(METRIC_UNITS)  # a fresh dict: the module table stays read-only
     return units
 
 
 class StudyStore:
-    def __init__(self, out_dir: str | Path):
+    def __init__(self, out_dir: str | Path, fsync_every_s: float = 1.0):
         self.dir = Path(out_dir)
         self._fh = None
+        self._fsync_every_s = fsync_every_s
+        self._last_sync = 0.0
 
     # -------------------------------------------------------------- study identity
     def open(self, spec) -> dict[int, dict]:
@@ -104,6 +109,8 @@ class StudyStore:
 
     def __exit__(self, *exc):
         if self._fh is not None:
+            self._fh.flush()
+            os.fsync(self._fh.fileno())
             self._fh.close()
             self._fh = None
         return False
@@ -111,7 +118,10 @@ class StudyStore:
     def append(self, record: dict) -> None:
         self._fh.write(json.dumps(record, allow_nan=True) + "\n")
         self._fh.flush()
-        os.fsync(self._fh.fileno())
+        now = time.monotonic()
+        if now - self._last_sync >= self._fsync_every_s:
+            os.fsync(self._fh.fileno())
+            self._last_sync = now
 
     def forget_failed(self, done: dict[int, dict]) -> dict[int, dict]:
         """``--retry-failed``: keep only ok records (the journal is rewritten atomically)."""

@@ -41,3 +41,19 @@ def test_channel_extrema_over_legs_and_auto_stability_margin():
     assert parse_metric("absmax:accel") == ("absmax", "accel")
     with pytest.raises(UserInputError):
         parse_metric("mean:accel")
+
+
+def test_journal_line_cut_by_a_kill_is_dropped_and_appends_stay_clean(tmp_path):
+    import json
+
+    from flexland.study.store import JOURNAL, StudyStore
+
+    st = StudyStore(tmp_path)
+    (tmp_path / JOURNAL).write_text(json.dumps({"sample": 0, "status": "ok"}) + "\n"
+                                    + '{"sample": 1, "sta')          # SIGKILL mid-write
+    done = st.load_journal(3)
+    assert list(done) == [0]
+    with st:
+        st.append({"sample": 2, "status": "failed", "reason": "x"})
+    assert sorted(StudyStore(tmp_path).load_journal(3)) == [0, 2]
+    assert (tmp_path / JOURNAL).read_text().count("\n") == 2

@@ -59,6 +59,13 @@ def test_failing_sample_is_recorded_not_fatal(tmp_path, capsys):
     assert list(ds["status"].values) == ["ok", "failed"] and np.isnan(ds["peak_accel_g"][1])
     assert "Failed samples (1)" in (tmp_path / "report.md").read_text()
     assert "1 failed" in capsys.readouterr().out
+    again = ["sweep", str(CASE), "--vary", "ground.stiffness_n_m_r=1e9,1e18", "--set",
+             "simulation.end_time_s=0.2", "--workers", "0", "--no-progress", "--out", str(tmp_path)]
+    assert cli(again) == 0                          # failed samples count as finished
+    assert "0 computed, 2 resumed" in capsys.readouterr().out
+    assert cli(again + ["--retry-failed"]) == 0     # ... unless asked to retry them
+    assert "1 computed, 1 resumed" in capsys.readouterr().out
+    assert [r["status"] for r in read_rows(tmp_path / "summary.csv")] == ["ok", "failed"]
 
 
 @pytest.mark.parametrize("argv, needle", [
