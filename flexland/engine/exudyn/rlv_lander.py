@@ -191,12 +191,12 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
     sens = add_sensors(mbs, handles)
     mbs.Assemble()
     settings = runner.make_settings(case.simulation, progress=progress)
-    settings.linearSolverType = exu.LinearSolverType.EigenSparse
+    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
     from flexland.engine.exudyn.lander_channels import channels_from_sensors
 
     t, chans = channels_from_sensors(mbs, case, handles, sens)
-    meta = {"engine": "exudyn", "exudyn_version": exu.GetVersionString(), "model": model,
+    meta = {"engine": "exudyn", "exudyn_version": exu.__version__, "model": model,
             "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
             "solver": case.simulation.solver, "body_mass_kg": case.body_mass_kg(),
             "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
