@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from flexland.study.executors import Task, make_executor, run_sample
-from flexland.study.store import StudyStore
+from flexland.study.store import StudyStore, check_backend
 
 
 @dataclass
@@ -49,6 +49,7 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
     (see :mod:`flexland.study.executors`); default from ``workers`` / ``scheduler``.
     """
     t0 = time.perf_counter()
+    check_backend()
     executor = executor if executor is not None else make_executor(workers, scheduler)
     with executor:  # connects / starts first: a bad --scheduler writes nothing
         store = StudyStore(out_dir)

@@ -46,6 +46,18 @@ def metric_names(records) -> list[str]:
     return [k for k in METRIC_UNITS if k != "wall_time_s"] + extra + ["wall_time_s"]
 
 
+ARRAY_DEPS = "pip install 'xarray>=2024.1' 'h5netcdf>=1.3' 'h5py>=3.10'"
+
+
+def check_backend() -> None:
+    """The labelled array file needs xarray + h5netcdf (+ h5py): fail before any sample runs."""
+    import importlib.util
+
+    missing = [m for m in ("xarray", "h5netcdf", "h5py") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise UserInputError(f"sweep needs {', '.join(missing)} for results.nc: {ARRAY_DEPS}")
+
+
 def metric_units(records) -> dict:
     units = {m: u for r in records for m, u in r.get("units", {}).items()}
     units.update(METRIC_UNITS)  # a fresh dict: the module table stays read-only
