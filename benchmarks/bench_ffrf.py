@@ -28,17 +28,58 @@ def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
     return d
 
 
+def _keep_best(best: dict, label: str, r: dict) -> None:
+    if not r["ok"]:
+        raise RuntimeError(f"benchmark variant {label!r} did not finish")
+    if label not in best:
+        best[label] = dict(r)
+    else:  # fastest wall and fastest CPU time independently
+        for k in ("wall_s", "wall_per_sim_s", "wall_per_step_s", "cpu_s", "cpu_per_sim_s", "cpu_per_step_s"):
+            best[label][k] = min(best[label][k], r[k])
+
+
 def _best_runs(body, variants: dict, end_time_s: float, repeats: int) -> dict:
     """variants: label -> build_drop kwargs. Interleaved repeats; keep the fastest run of each."""
     best = {}
     for _ in range(repeats):
         for label, kw in variants.items():
-            r = run_dynamic(build_drop(body, DropSetup(), **kw), end_time_s, STEP_S)
-            if not r["ok"]:
-                raise RuntimeError(f"drop benchmark variant {label!r} did not finish")
-            if label not in best or r["wall_s"] < best[label]["wall_s"]:
-                best[label] = r
+            _keep_best(best, label, run_dynamic(build_drop(body, DropSetup(), **kw), end_time_s, STEP_S))
     return best
+
+
+def _rig_figures(smoke: bool, beam_body, repeats: int) -> list[dict]:
+    """The reference drop rig (cases/drop_rig.toml), rigid vs --model flexible."""
+    import dataclasses
+    from pathlib import Path
+
+    from flexland.api import load_case
+    from flexland.engine.exudyn.drop_rig_flexible import load_structure
+    from flexland.engine.exudyn.ffrf_testmodels import drop_rig_statistics
+
+    case = load_case(Path(__file__).resolve().parents[1] / "cases" / "drop_rig.toml")
+    case = dataclasses.replace(case, simulation=dataclasses.replace(case.simulation,
+                                                                    end_time_s=0.05 if smoke else 0.25))
+    if smoke:
+        body, label = beam_body, "1 m steel bar test body"
+    else:
+        body = load_structure(case)
+        label = f"{case.structure.part} ({body.n_nodes} nodes)"
+    best = {}
+    for _ in range(repeats):
+        for model in ("rigid", "flexible"):
+            _keep_best(best, model, drop_rig_statistics(case, model, body))
+    r, f = best["rigid"], best["flexible"]
+    return [
+        fig("rig_flexible_vs_rigid_wall_ratio", f["wall_per_sim_s"] / r["wall_per_sim_s"], "x",
+            f"drop rig: --model flexible ({label}, {f['steps']} steps) / 2-DOF rigid rig, wall time per simulated "
+            "second (the rigid rig is two scalar coordinates: not the same setup)"),
+        fig("rig_flexible_wall_per_sim_s", f["wall_per_sim_s"], "s/s", "drop rig --model flexible, wall s per simulated s"),
+        fig("rig_flexible_cpu_per_step_us", 1e6 * f["cpu_per_step_s"], "us", "drop rig --model flexible, CPU time per step"),
+        fig("rig_flexible_newton_iterations_per_step", f["newton_per_step"], "1",
+            "drop rig --model flexible: Newton iterations per step (case solver settings: modified Newton, "
+            "rel. tol. 1e-10)"),
+        fig("rig_rigid_newton_iterations_per_step", r["newton_per_step"], "1", "the same for the rigid rig"),
+    ]
 
 
 def _static_error(body, force):
@@ -72,6 +113,8 @@ def run(smoke: bool) -> list[dict]:
         fig("ffrf_vs_rigid_wall_time_ratio", flex["wall_per_sim_s"] / rigid["wall_per_sim_s"], "x",
             "wall time per simulated second, flexible FFRF bar (restricted basis) / rigid bar, same drop setup and "
             "solver settings, one run", target="<= 10"),
+        fig("ffrf_vs_rigid_cpu_time_ratio", flex["cpu_per_sim_s"] / rigid["cpu_per_sim_s"], "x",
+            "the same ratio on process CPU time (less sensitive to other load on the machine)", target="<= 10"),
         fig("ffrf_wall_per_sim_s", flex["wall_per_sim_s"], "s/s", "flexible bar: wall seconds per simulated second"),
         fig("rigid_wall_per_sim_s", rigid["wall_per_sim_s"], "s/s", "rigid bar: wall seconds per simulated second"),
         fig("ffrf_full_basis_vs_restricted_ratio", full["wall_per_sim_s"] / flex["wall_per_sim_s"], "x",
@@ -86,11 +129,11 @@ def run(smoke: bool) -> list[dict]:
 
     runs_fine = _best_runs(fine, {"flexible": {}, "flexible_full": {"basis": "full"}}, end_time_s, repeats)
     figs += [
-        fig("ffrf_step_cost_mesh_ratio", runs_fine["flexible"]["wall_per_step_s"] / flex["wall_per_step_s"], "x",
-            f"wall time per step, fine mesh ({fine.n_nodes} nodes) / coarse mesh ({coarse.n_nodes} nodes), "
+        fig("ffrf_step_cost_mesh_ratio", runs_fine["flexible"]["cpu_per_step_s"] / flex["cpu_per_step_s"], "x",
+            f"CPU time per step, fine mesh ({fine.n_nodes} nodes) / coarse mesh ({coarse.n_nodes} nodes), "
             "restricted basis", target="~1"),
         fig("ffrf_step_cost_mesh_ratio_full_basis",
-            runs_fine["flexible_full"]["wall_per_step_s"] / full["wall_per_step_s"], "x",
+            runs_fine["flexible_full"]["cpu_per_step_s"] / full["cpu_per_step_s"], "x",
             "the same with the all-node basis (for contrast)"),
         fig("ffrf_wall_per_step_us_coarse", 1e6 * flex["wall_per_step_s"], "us", "wall time per step, coarse mesh"),
         fig("ffrf_wall_per_step_us_fine", 1e6 * runs_fine["flexible"]["wall_per_step_s"], "us",
@@ -116,6 +159,7 @@ def run(smoke: bool) -> list[dict]:
             target="<= 0.01", kind="accuracy", limit={"max": 0.01}),
         fig("ffrf_reduced_modes", prep.invariants.mass_reduced.shape[0], "1", "reduced (modal) coordinates of the bar"),
     ]
+    figs += _rig_figures(smoke, coarse, repeats)
     return figs
 
 

@@ -96,17 +96,21 @@ def build(case: drop_rig.DropRigCase, body=None):
     mbs = sc.AddSystem()
     keep = []
     h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=A, velocity_m_s=[0.0, 0.0, -v0],
-                          gravity_m_s2=[0.0, 0.0, -g], rotation_parameters="tait_bryan", name="structure")
+                          gravity_m_s2=[0.0, 0.0, -g], rotation_parameters="euler_parameters", name="structure")
     n_gnd = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     m_gnd = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_gnd, coordinate=0))
-    # prismatic guide: frame x, y and the three Tait-Bryan angles fixed
-    for c in (0, 1, 3, 4, 5):
+    # prismatic guide: frame x, y fixed; rotation fixed by holding three Euler parameters (the one of
+    # largest magnitude stays free and follows from the unit-norm constraint, which stays regular)
+    ep_ref = np.asarray(mbs.GetNodeParameter(h.rigid_node, "referenceCoordinates"))[3:7]
+    held = [3 + i for i in range(4) if i != int(np.argmax(np.abs(ep_ref)))]
+    for c in [0, 1] + held:
         m_c = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=h.rigid_node, coordinate=c))
-        mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[m_gnd, m_c], visualization=ei.VCoordinateConstraint(show=False)))
+        mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[m_gnd, m_c], offset=0.0,
+                                              visualization=ei.VCoordinateConstraint(show=False)))
 
     mu = case.footpad.mass_kg
     n_pad = mbs.AddNode(ei.NodePoint(referenceCoordinates=[0.0, 0.0, 0.0], initialVelocities=[0.0, 0.0, -v0]))
-    mbs.AddObject(ei.MassPoint(nodeNumber=n_pad, physicsMass=mu, visualization=ei.VMassPoint(show=False)))
+    mbs.AddObject(ei.MassPoint(nodeNumber=n_pad, mass=mu, visualization=ei.VMassPoint(show=False)))
     m_pad_pos = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=n_pad))
     m_pad_z = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_pad, coordinate=2))
     mbs.AddLoad(ei.LoadCoordinate(markerNumber=m_pad_z, load=-mu * g))

@@ -14,8 +14,10 @@ from exudyn.rigidBodyUtilities import GetRigidBodyNode, RigidBodyInertia
 from flexland.engine.exudyn.ffrf import (
     FlexibleBodyHandle,
     PreparedFlexibleBody,
+    _NODE_TYPES,
     add_flexible_body,
     add_state_sensors,
+    prepare_flexible_body,
     configure_implicit_solver,
     state_history,
 )
@@ -90,10 +92,15 @@ def _contact_force_uf(k, c):
 
 
 def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = DropSetup(), *, rigid: bool = False,
-               basis: str = "restricted", rotation_parameters: str = "euler_parameters") -> Model:
+               basis: str = "restricted", rotation_parameters: str = "euler_parameters",
+               carriage: str = "joint") -> Model:
     """Vertical part (end_a up) with a rigid carriage fixed on end_a, falling at the touchdown velocity
     onto a Hertz-like ground contact acting on end_b (touching at t = 0). ``rigid=True`` replaces the
-    FFRF body by one rigid body with the same mass, centre of mass and inertia."""
+    FFRF body by one rigid body with the same mass, centre of mass and inertia. ``carriage``: "joint"
+    (a second rigid body and a fixed GenericJoint) or "merged" (carriage mass merged exactly into the
+    body's rigid-body terms; end_a is the frame interface)."""
+    if carriage not in ("joint", "merged"):
+        raise ValueError("carriage must be 'joint' or 'merged'")
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     g = [0.0, 0.0, -setup.gravity_m_s2]
@@ -105,10 +112,15 @@ def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = Drop
     p_b_local = body.interface("end_b").reference_point_m
     origin = -A @ p_b_local  # end_b at global z = 0
     handle = None
+    mc = setup.carriage_mass_kg
+    j_c = np.diag([mc * 0.1] * 3)
+    merged = carriage == "merged"
     if rigid:
         inertia = RigidBodyInertia(mass=body.mass_kg, inertiaTensor=body.inertia_kg_m2,
                                    com=list(body.center_of_mass_m), inertiaTensorAtCOM=True)
-        node = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(origin),
+        if merged:
+            inertia = inertia + RigidBodyInertia(mass=mc, inertiaTensor=j_c, com=list(p_a_local), inertiaTensorAtCOM=True)
+        node = mbs.AddNode(GetRigidBodyNode(nodeType=_NODE_TYPES[rotation_parameters], position=list(origin),
                                             velocity=v0, rotationMatrix=A))
         obj = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=node, mass=inertia.mass,
                                                 inertia=inertia.GetInertia6D(),
@@ -118,28 +130,37 @@ def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = Drop
         m_a = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(p_a_local)))
         m_b = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=obj, localPosition=list(p_b_local)))
     else:
-        handle = add_flexible_body(mbs, body, position_m=origin, rotation_matrix=A, velocity_m_s=v0,
-                                   damping_ratio=setup.damping_ratio, gravity_m_s2=g, basis=basis,
-                                   rotation_parameters=rotation_parameters)
+        prep = prepare_flexible_body(body, damping_ratio=setup.damping_ratio, basis=basis,
+                                     frame_payload_mass_kg=mc if merged else 0.0,
+                                     frame_payload_inertia_kg_m2=j_c if merged else None)
+        handle = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=A, velocity_m_s=v0,
+                                   gravity_m_s2=g, rotation_parameters=rotation_parameters)
+        node = handle.rigid_node
         m_a, m_b = handle.marker("end_a"), handle.marker("end_b")
-    # carriage: a rigid body whose reference point coincides with end_a, fixed to it
-    p_a = origin + A @ p_a_local
-    n_c = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(p_a),
-                                       velocity=v0, rotationMatrix=A))
-    mc = setup.carriage_mass_kg
-    o_c = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_c, mass=mc, inertia=[mc * 0.1] * 3 + [0, 0, 0],
-                                            visualization=eii.VObjectRigidBody(show=False)))
-    mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=o_c)), loadVector=g))
-    m_c = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_c, localPosition=[0, 0, 0]))
-    mbs.AddObject(eii.GenericJoint(markerNumbers=[m_c, m_a], constrainedAxes=[1] * 6,
-                                   visualization=eii.VGenericJoint(show=False)))
+    if merged:
+        if np.linalg.norm(p_a_local) > 1e-12:
+            raise ValueError("carriage='merged' reports the frame-origin acceleration: end_a must be at the part origin")
+        s_acc = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
+                                             outputVariableType=exu.OutputVariableType.Acceleration))
+    else:
+        # carriage: a rigid body whose reference point coincides with end_a, fixed to it
+        p_a = origin + A @ p_a_local
+        n_c = mbs.AddNode(GetRigidBodyNode(nodeType=exu.NodeType.RotationEulerParameters, position=list(p_a),
+                                           velocity=v0, rotationMatrix=A))
+        o_c = mbs.AddObject(eii.ObjectRigidBody(nodeNumber=n_c, mass=mc, inertia=[mc * 0.1] * 3 + [0, 0, 0],
+                                                visualization=eii.VObjectRigidBody(show=False)))
+        mbs.AddLoad(eii.LoadMassProportional(markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=o_c)),
+                                             loadVector=g))
+        m_c = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=o_c, localPosition=[0, 0, 0]))
+        mbs.AddObject(eii.GenericJoint(markerNumbers=[m_c, m_a], constrainedAxes=[1] * 6,
+                                       visualization=eii.VGenericJoint(show=False)))
+        s_acc = mbs.AddSensor(eii.SensorBody(bodyNumber=o_c, storeInternal=True, writeToFile=False,
+                                             outputVariableType=exu.OutputVariableType.Acceleration))
     m_ground = _ground_marker(mbs, [0.0, 0.0, 0.0])
     contact = mbs.AddObject(eii.CartesianSpringDamper(
         markerNumbers=[m_ground, m_b], stiffness=[0, 0, 0], damping=[0, 0, 0],
         springForceUserFunction=_contact_force_uf(setup.contact_stiffness_n_m1_5, setup.contact_damping_n_s_m),
         visualization=eii.VCartesianSpringDamper(show=False)))
-    s_acc = mbs.AddSensor(eii.SensorBody(bodyNumber=o_c, storeInternal=True, writeToFile=False,
-                                         outputVariableType=exu.OutputVariableType.Acceleration))
     s_force = mbs.AddSensor(eii.SensorObject(objectNumber=contact, storeInternal=True, writeToFile=False,
                                              outputVariableType=exu.OutputVariableType.Force))
     mbs.Assemble()
@@ -147,17 +168,10 @@ def build_drop(body: ReducedBody | PreparedFlexibleBody, setup: DropSetup = Drop
 
 
 def run_dynamic(model: Model, end_time_s: float, step_size_s: float, **solver_kw) -> dict:
-    """Run generalized-alpha; return wall time and Newton statistics."""
+    """Run generalized-alpha with ``configure_implicit_solver`` settings; timings and Newton statistics."""
     s = exu.SimulationSettings()
     configure_implicit_solver(s, end_time_s=end_time_s, step_size_s=step_size_s, **solver_kw)
-    solver = exu.MainSolverImplicitSecondOrder()
-    t0 = time.perf_counter()
-    ok = solver.SolveSystem(model.mbs, s)
-    wall = time.perf_counter() - t0
-    steps = max(1, solver.it.currentStepIndex)
-    return {"ok": bool(ok), "wall_s": wall, "steps": steps, "newton_iterations": solver.it.newtonStepsCount,
-            "newton_per_step": solver.it.newtonStepsCount / steps, "jacobians": solver.it.newtonJacobiCount,
-            "wall_per_sim_s": wall / end_time_s, "wall_per_step_s": wall / steps}
+    return solve_with_statistics(model.mbs, s)
 
 
 def _zero_crossing_frequency_hz(t: np.ndarray, y: np.ndarray) -> float:
@@ -252,4 +266,34 @@ def exudyn_reference_invariants(body: ReducedBody) -> dict:
              "mPsiTildePsiTilde", "mPhitTPsi", "mPhitTPsiTilde", "mXRefTildePsi", "mXRefTildePsiTilde")
     out = {n: np.asarray(getattr(cms, n)) for n in names}
     out["skew_function"] = ComputeSkewMatrix
+    return out
+
+
+def solve_with_statistics(mbs, settings) -> dict:
+    """Run an assembled system with the implicit solver; wall and CPU time, Newton statistics."""
+    solver = exu.MainSolverImplicitSecondOrder()
+    t0, c0 = time.perf_counter(), time.process_time()
+    ok = solver.SolveSystem(mbs, settings)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    steps = max(1, solver.it.currentStepIndex)
+    end = settings.timeIntegration.endTime
+    return {"ok": bool(ok), "wall_s": wall, "cpu_s": cpu, "steps": steps,
+            "newton_per_step": solver.it.newtonStepsCount / steps, "jacobians": solver.it.newtonJacobiCount,
+            "wall_per_sim_s": wall / end, "cpu_per_sim_s": cpu / end, "wall_per_step_s": wall / steps,
+            "cpu_per_step_s": cpu / steps}
+
+
+def drop_rig_statistics(case, model: str, body=None) -> dict:
+    """Solver statistics of the reference drop rig, ``model`` 'rigid' or 'flexible'."""
+    from flexland.engine.exudyn import drop_rig as rig_rigid
+    from flexland.engine.exudyn import drop_rig_flexible as rig_flex
+    from flexland.engine.exudyn import runner
+
+    if model == "rigid":
+        sc, mbs, _, keep = rig_rigid.build(case)
+    else:
+        sc, mbs, _, keep = rig_flex.build(case, body)
+    mbs.Assemble()
+    out = solve_with_statistics(mbs, runner.make_settings(case.simulation))
+    del keep, sc
     return out
