@@ -76,9 +76,10 @@ def _rig_figures(smoke: bool, beam_body, repeats: int) -> list[dict]:
         fig("rig_flexible_wall_per_sim_s", f["wall_per_sim_s"], "s/s", "drop rig --model flexible, wall s per simulated s"),
         fig("rig_flexible_cpu_per_step_us", 1e6 * f["cpu_per_step_s"], "us", "drop rig --model flexible, CPU time per step"),
         fig("rig_flexible_newton_iterations_per_step", f["newton_per_step"], "1",
-            "drop rig --model flexible: Newton iterations per step (case solver settings: modified Newton, "
-            "rel. tol. 1e-10)"),
-        fig("rig_rigid_newton_iterations_per_step", r["newton_per_step"], "1", "the same for the rigid rig"),
+            "drop rig --model flexible: Newton iterations per step (modified Newton, rel. tol. 1e-8, Jacobian "
+            "update after 3 slow iterations: drop_rig_flexible.tune_newton)", target="<= 4"),
+        fig("rig_rigid_newton_iterations_per_step", r["newton_per_step"], "1",
+            "the same for the rigid rig (case settings: rel. tol. 1e-10)"),
     ]
 
 

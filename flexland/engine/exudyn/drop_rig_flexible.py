@@ -55,6 +55,14 @@ def part_to_global_rotation(axis) -> np.ndarray:
     return np.eye(3) + s * K + (1 - c) * K @ K
 
 
+def tune_newton(settings) -> None:
+    """Newton settings for the FFRF rig. A residual costs ~25 us here (vs ~1 us for the 2-DOF rig), so
+    fewer iterations pay: relative tolerance 1e-8 (peaks change by < 1e-8 relative vs 1e-10) and a
+    Jacobian update after 3 slow modified-Newton iterations: 5.7 -> 3.4 iterations per step, -27 % CPU."""
+    settings.timeIntegration.newton.relativeTolerance = max(settings.timeIntegration.newton.relativeTolerance, 1e-8)
+    settings.timeIntegration.newton.maxModifiedNewtonIterations = 3
+
+
 def part_path(case: drop_rig.DropRigCase) -> Path:
     if not case.structure.part:
         raise UserInputError("key 'structure.part' is empty: --model flexible needs a part file")
@@ -154,6 +162,7 @@ def simulate_drop_rig_flexible(case: drop_rig.DropRigCase, progress: bool = Fals
             "pad_vel": _sensor(mbs, parts["footpad_node"], OV.Velocity)}
     mbs.Assemble()
     settings = runner.make_settings(case.simulation, progress=progress)
+    tune_newton(settings)
     info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
     data = {k: np.asarray(mbs.GetSensorStoredData(s)) for k, s in sens.items()}
     t = data["frame_pos"][:, 0]

@@ -294,6 +294,9 @@ def drop_rig_statistics(case, model: str, body=None) -> dict:
     else:
         sc, mbs, _, keep = rig_flex.build(case, body)
     mbs.Assemble()
-    out = solve_with_statistics(mbs, runner.make_settings(case.simulation))
+    settings = runner.make_settings(case.simulation)
+    if model != "rigid":
+        rig_flex.tune_newton(settings)
+    out = solve_with_statistics(mbs, settings)
     del keep, sc
     return out
