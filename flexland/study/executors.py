@@ -81,18 +81,25 @@ def channel_extrema(result, wanted) -> tuple[dict, dict]:
     return values, units
 
 
+def load_sample_case(case_raw: dict, source_dir: str, overrides):
+    """The case of one sample: raw case data + overrides, paths relative to ``source_dir``."""
+    import dataclasses
+
+    from flexland.case import load_case
+
+    case = load_case(case_raw, overrides)
+    if hasattr(case, "source_dir"):
+        case = dataclasses.replace(case, source_dir=source_dir)
+    return case
+
+
 def run_sample(task: Task) -> dict:
     """Run one sample; never raises. Returns {sample, status, reason, metrics, wall_time_s}."""
     t0, c0 = time.perf_counter(), time.process_time()
     try:
-        import dataclasses
-
         from flexland.api import run_case
-        from flexland.case import load_case
 
-        case = load_case(task.case_raw, task.overrides)
-        if hasattr(case, "source_dir"):
-            case = dataclasses.replace(case, source_dir=task.source_dir)
+        case = load_sample_case(task.case_raw, task.source_dir, task.overrides)
         result, summary = run_case(case, model=task.model)
         metrics = metrics_from_summary(summary)
         extra, units = channel_extrema(result, task.channel_metrics)

@@ -35,7 +35,7 @@ class StudyOutcome:
 
 
 def make_tasks(spec, samples) -> list[Task]:
-    src = os.path.dirname(spec.case_path)
+    src = spec.source_dir or os.path.dirname(spec.case_path)
     return [Task(i, spec.case_raw, src, spec.model, spec.sample_overrides(i),
                  tuple(spec.channel_metrics)) for i in samples]
 

@@ -59,7 +59,7 @@ class SurfaceSpec:
 
 @dataclass(frozen=True)
 class StudySpec:
-    case_path: str                       # absolute path of the base case file
+    case_path: str                       # absolute path of the base case file (or "<name>")
     case_raw: dict                       # its TOML content (sent to workers as data)
     model: str
     fixed: dict                          # dotted key -> value, every sample
@@ -70,6 +70,7 @@ class StudySpec:
     channel_metrics: tuple = ()          # ((mode, channel), ...)
     limits: tuple = ()                   # flexland.study.stats.Limit, post-processing only
     reference: dict = field(default_factory=dict)
+    source_dir: str = ""                 # relative paths in the case resolve from here
 
     def sample_overrides(self, i: int) -> dict:
         ov = dict(self.fixed)
@@ -208,16 +209,16 @@ def field_type(case, key: str, arg: str):
     return type(node)
 
 
-def _check_endpoints(case_path: str, fixed: dict, key: str, lo: float, hi: float, arg: str,
-                     is_int: bool) -> None:
-    from flexland.case import load_case
+def _check_endpoints(case_raw: dict, src: str, fixed: dict, key: str, lo: float, hi: float,
+                     arg: str, is_int: bool) -> None:
+    from flexland.study.executors import load_sample_case
 
     for v in sorted({lo, hi}):
         if not math.isfinite(v):
             continue
         val = int(round(v)) if is_int else v
         try:
-            load_case(case_path, {**fixed, key: val})
+            load_sample_case(case_raw, src, {**fixed, key: val})
         except UserInputError as exc:
             msg = str(exc).split(": ", 1)[-1]
             raise UserInputError(f"{arg}: {key} = {v:g} is out of range: {msg}") from None
@@ -247,12 +248,12 @@ def _post_from_toml(raw: dict, where: str):
     return metrics, limits, ref
 
 
-def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | None = None,
+def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: int | None = None,
                mc: int | None = None, seed: int | None = None, study: str | None = None,
                model: str | None = None, sample_seed_key: str | None = None,
                metrics=(), limits=()) -> StudySpec:
     """Validate the arguments and build the study (nothing is run or written)."""
-    from flexland.case import load_case, parse_override, read_toml, resolve_case_path
+    from flexland.case import parse_override, read_toml, resolve_case_path
     from flexland.study.stats import parse_limit
 
     tv, td, tset, tdesign, surfaces, tcase, tmodel = {}, {}, {}, {}, [], None, None
@@ -282,12 +283,22 @@ def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | N
     model = model or tmodel or "rigid"
     if model not in ("rigid", "flexible"):
         raise UserInputError(f"--model {model!r}: expected one of rigid, flexible")
-    case_path = str(resolve_case_path(case).resolve())
+    if isinstance(case, dict):            # a case built in a Python script
+        import copy
+        import os
+
+        case_raw, src = copy.deepcopy(case), os.getcwd()
+        case_path = f"<{case_raw.get('name', 'case')}>"
+    else:
+        case_path = str(resolve_case_path(case).resolve())
+        case_raw, src = read_toml(case_path), str(Path(case_path).parent)
     fixed = dict(tset)
     for text in sets:
         k, v = parse_override(text)
         fixed[k] = v
-    base_case = load_case(case_path, fixed)          # checks the fixed overrides too
+    from flexland.study.executors import load_sample_case
+
+    base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too
 
     vary_specs = dict(tv)
     for text in vary:
@@ -358,7 +369,8 @@ def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | N
         d = dist_specs.get(k)
         lo, hi = (d.bounds() if d is not None else
                   (float(des.values[:, j].min()), float(des.values[:, j].max())))
-        _check_endpoints(case_path, fixed, k, lo, hi, "--dist" if d else "--vary", k in int_keys)
+        _check_endpoints(case_raw, src, fixed, k, lo, hi, "--dist" if d else "--vary",
+                         k in int_keys)
 
     for s in surfaces:
         for k in s.keys:
@@ -366,5 +378,5 @@ def build_spec(case: str | None = None, vary=(), dists=(), sets=(), lhs: int | N
                 raise UserInputError(f"{study}: [[surface]] key '{k}' is not varied")
     chan = tuple(dict.fromkeys(tuple(tmetrics) + tuple(parse_metric(m) for m in metrics)))
     lims = tuple(tlimits) + tuple(parse_limit(x) for x in limits)
-    return StudySpec(case_path, read_toml(case_path), model, fixed, des, frozenset(int_keys),
-                     tuple(surfaces), name, chan, lims, reference)
+    return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
+                     tuple(surfaces), name, chan, lims, reference, src)

@@ -1,6 +1,7 @@
 """The sweep command end to end: files, study files, failed samples, bad input."""
 import json
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -123,3 +124,22 @@ def test_integer_key_and_per_sample_seed_key(tmp_path):
                     sample_seed_key="structure.n_modes")
     seeds = [s2.sample_overrides(i)["structure.n_modes"] for i in range(3)]
     assert len(set(seeds)) == 3 and s2.design.keys[-1] == "structure.n_modes"
+
+
+def test_python_study_script_with_a_case_built_in_code(tmp_path):
+    script = STUDIES / "drop_rig_friction_surface.py"
+    r = subprocess.run([sys.executable, str(script), "--num", "4", "--workers", "2",
+                        "--out", str(tmp_path)], cwd=tmp_path, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "16/16 ok" in r.stdout
+    study = json.loads((tmp_path / "study.json").read_text())
+    assert study["case"] == "<drop_rig_friction_surface>"
+    fits = {f["form"]: f for f in json.loads((tmp_path / "surfaces.json").read_text())}
+    assert fits["cubic"]["n_terms"] == 10 and fits["nsf"]["n_terms"] == 7
+    assert fits["cubic"]["r2"] > 0.99 and fits["cubic"]["r2"] >= fits["nsf"]["r2"] - 1e-12
+    ds = read_results(tmp_path)
+    assert list(ds["key"].values) == ["buffer.seal_friction_n", "buffer.polytropic_exponent"]
+    # more seal friction and a stiffer gas column both raise the peak acceleration
+    a = ds["peak_accel_g"].values.reshape(4, 4)
+    assert np.all(np.diff(a, axis=0) > 0) and np.all(np.diff(a, axis=1) > 0)
