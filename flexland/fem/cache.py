@@ -117,6 +117,8 @@ def _arrays(body: ReducedBody) -> dict:
         out["surface_triangles"] = body.surface_triangles
     if body.tets is not None:
         out["tets"] = body.tets
+    if body.free_free_mode_shapes is not None:
+        out["free_free_mode_shapes"] = body.free_free_mode_shapes
     return out
 
 
@@ -205,7 +207,8 @@ def _body_from(meta: dict, a: dict) -> ReducedBody:
         mass_kg=float(meta["mass_kg"]), center_of_mass_m=a["center_of_mass_m"],
         inertia_kg_m2=a["inertia_kg_m2"], volume_m3=float(meta["volume_m3"]),
         n_elements=int(meta["n_elements"]), surface_triangles=a.get("surface_triangles"),
-        tets=a.get("tets"), content_hash=meta["key"], meta=meta["meta"])
+        tets=a.get("tets"), free_free_mode_shapes=a.get("free_free_mode_shapes"),
+        content_hash=meta["key"], meta=meta["meta"])
 
 
 def _csr(a: dict, name: str, n_dof: int) -> sp.csr_matrix:

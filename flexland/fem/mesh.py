@@ -24,6 +24,7 @@ log = logging.getLogger(__name__)
 GMSH_TET10 = 11  # gmsh element type ids
 GMSH_TRI6 = 9
 GMSH_TO_VTK_TET10 = np.array([0, 1, 2, 3, 4, 5, 6, 7, 9, 8])
+MIN_ELEMENTS_PER_CIRCLE = 8  # curvature-based size cap: coarse sizes stay valid on tubes
 
 
 @dataclass(frozen=True)
@@ -59,10 +60,14 @@ def mesh_part(part: Part, mesh_size_m: float | None = None) -> TetMesh:
         _build_geometry(gmsh, part)
         gmsh.option.setNumber("Mesh.MeshSizeMax", size)
         gmsh.option.setNumber("Mesh.MeshSizeMin", 0.1 * size)
-        gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", MIN_ELEMENTS_PER_CIRCLE)
         gmsh.option.setNumber("Mesh.ElementOrder", 2)
         gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-side nodes on the true surface
-        gmsh.model.mesh.generate(3)
+        try:
+            gmsh.model.mesh.generate(3)
+        except Exception as exc:  # gmsh raises a bare Exception
+            raise RuntimeError(f"gmsh failed to mesh part {part.name!r} with mesh_size_m = "
+                               f"{size}: {exc}") from None
         gmsh.model.mesh.setOrder(2)
         tags, coords = _nodes(gmsh)
         tets = _elements(gmsh, GMSH_TET10, 3, 10)

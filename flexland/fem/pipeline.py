@@ -15,7 +15,7 @@ from flexland.fem.part import Part
 from flexland.fem.reduced_body import Interface, ReducedBody
 
 log = logging.getLogger(__name__)
-CODE_VERSION = "flexland.fem/1"  # bump when results of the chain change
+CODE_VERSION = "flexland.fem/2"  # bump when results of the chain change
 
 
 def compute_reduced_body(part: Part, n_modes: int, n_free_free: int | None = None,
@@ -37,7 +37,7 @@ def compute_reduced_body(part: Part, n_modes: int, n_free_free: int | None = Non
     cb = craig_bampton(fe.mass, fe.stiffness, mesh.nodes_m, list(sets.values()), n_modes,
                        solver=solver)
     timings.update({f"cb_{k}": v for k, v in cb.timings_s.items()})
-    free_free_hz, timings["free_free_s"] = _free_free_hz(fe, cb, n_ff, solver)
+    free_free_hz, ff_shapes, timings["free_free_s"] = _free_free(fe, cb, n_ff, solver)
     reduced_hz = to_hz(reduced_free_free_eigenvalues(fe.mass, fe.stiffness, mesh.nodes_m,
                                                      cb.mode_basis))
     mass_kg, com, inertia = mass_properties(fe.mass, mesh.nodes_m)
@@ -54,17 +54,17 @@ def compute_reduced_body(part: Part, n_modes: int, n_free_free: int | None = Non
         free_free_frequencies_hz=free_free_hz, interfaces=interfaces, mass_kg=mass_kg,
         center_of_mass_m=com, inertia_kg_m2=inertia, volume_m3=fe.volume_m3,
         n_elements=mesh.n_elements, surface_triangles=mesh.surface_triangles,
-        tets=mesh.tets, meta=meta)
+        tets=mesh.tets, free_free_mode_shapes=ff_shapes, meta=meta)
 
 
-def _free_free_hz(fe, cb, n_ff: int, solver: str) -> tuple[np.ndarray, float]:
+def _free_free(fe, cb, n_ff: int, solver: str) -> tuple[np.ndarray, np.ndarray, float]:
     if n_ff <= 0:
-        return np.zeros(0), 0.0
+        return np.zeros(0), np.zeros((fe.mass.shape[0], 0)), 0.0
     t0 = time.perf_counter()
     lam0 = cb.fixed_interface_eigenvalues[0] if cb.fixed_interface_eigenvalues.size else None
     shift = 0.05 * lam0 if lam0 else _shift_from_diagonals(fe)
-    vals, _ = free_free_eigen(fe.mass, fe.stiffness, n_ff, shift, solver)
-    return to_hz(vals), time.perf_counter() - t0
+    vals, vecs = free_free_eigen(fe.mass, fe.stiffness, n_ff, shift, solver)
+    return to_hz(vals), vecs, time.perf_counter() - t0
 
 
 def _shift_from_diagonals(fe) -> float:

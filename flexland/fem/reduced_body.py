@@ -58,6 +58,7 @@ class ReducedBody:
     n_elements: int
     surface_triangles: np.ndarray | None = None  # (k, 3) node indices, for visualisation
     tets: np.ndarray | None = None  # (m, 10) tet10 connectivity, VTK/meshio node order
+    free_free_mode_shapes: np.ndarray | None = None  # (3n, n_ff) full-model elastic modes, M-normalised
     content_hash: str = ""
     meta: dict = field(default_factory=dict)
 
