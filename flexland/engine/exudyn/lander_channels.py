@@ -59,8 +59,10 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     _, acc = runner.sensor_values(mbs, sens["rocket_acc"])
     chans["accel"] = acc[:, 2]
     kinetic = 0.0
+    # FFRF parts carry modal kinetic/strain energy not reconstructed here: no energy channels
+    energy_tracked = all(p.inertia_local_kg_m2 is not None for p in sens["_parts"])
     for j, part in enumerate(sens["_parts"]):
-        if part.node is None:
+        if part.node is None or (j > 0 and not energy_tracked):
             continue
         _, pos = runner.sensor_values(mbs, sens[(j, "pos")])
         _, vel = runner.sensor_values(mbs, sens[(j, "vel")])
@@ -77,10 +79,11 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     chans["vehicle_horizontal_displacement"] = np.linalg.norm(
         rocket_pos[:, :2] - rocket_pos[0, :2], axis=1)
     chans["vehicle_tilt"] = np.arccos(np.clip(rmat[:, 8], -1.0, 1.0))
-    dissipated = _cumtrapz(power, t)
-    total = kinetic + potential + dissipated
-    chans["energy_kinetic"] = kinetic
-    chans["energy_potential"] = potential
-    chans["energy_dissipated"] = dissipated
-    chans["energy_error"] = total - total[0]
-    return t, {k: chans[k] for k in sysdef.CHANNEL_UNITS}
+    if energy_tracked:
+        dissipated = _cumtrapz(power, t)
+        total = kinetic + potential + dissipated
+        chans["energy_kinetic"] = kinetic
+        chans["energy_potential"] = potential
+        chans["energy_dissipated"] = dissipated
+        chans["energy_error"] = total - total[0]
+    return t, {k: chans[k] for k in sysdef.CHANNEL_UNITS if k in chans}

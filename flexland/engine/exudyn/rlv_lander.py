@@ -62,58 +62,79 @@ def leg_layout(case: sysdef.LanderCase, i: int, rot: np.ndarray, trans: np.ndarr
     }
 
 
-def _rigid_leg_parts(mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
+def rigid_strut(mbs, case, lay, velocity, gravity, i: int) -> Part:
+    """Main strut (outer cylinder): interfaces 'hinge' (A) and 'buffer' (its lower end C)."""
     lg = case.leg
     u = lay["u"]
-    strut_rot = frame_from_axis(u, lay["e_r"])
-    parts = {
-        "strut": add_rigid_part(
-            mbs, f"strut_{i + 1}", mass_kg=lg.strut_mass_kg,
-            inertia_kg_m2=rod_inertia(lg.strut_mass_kg, lay["outer_length_m"],
-                                      lg.strut_outer_radius_m, thin_wall=True),
-            com_m=lay["A"] + 0.5 * lay["outer_length_m"] * u, rotation=strut_rot,
-            velocity_m_s=velocity, gravity_m_s2=gravity,
-            interfaces={"hinge": lay["A"], "buffer": lay["C"]}),
-        "piston": add_rigid_part(
-            mbs, f"piston_{i + 1}", mass_kg=lg.piston_mass_kg,
-            inertia_kg_m2=rod_inertia(lg.piston_mass_kg, lg.piston_rod_length_m,
-                                      0.5 * lg.strut_outer_radius_m, thin_wall=False),
-            com_m=lay["F"] - 0.5 * lg.piston_rod_length_m * u, rotation=strut_rot,
-            velocity_m_s=velocity, gravity_m_s2=gravity,
-            interfaces={"head": lay["C"], "pad": lay["F"]}),
-    }
-    aux_axis = lay["F"] - lay["B"]
-    parts["aux_beam"] = add_rigid_part(
+    return add_rigid_part(
+        mbs, f"strut_{i + 1}", mass_kg=lg.strut_mass_kg,
+        inertia_kg_m2=rod_inertia(lg.strut_mass_kg, lay["outer_length_m"],
+                                  lg.strut_outer_radius_m, thin_wall=True),
+        com_m=lay["A"] + 0.5 * lay["outer_length_m"] * u, rotation=frame_from_axis(u, lay["e_r"]),
+        velocity_m_s=velocity, gravity_m_s2=gravity,
+        interfaces={"hinge": lay["A"], "buffer": lay["C"]})
+
+
+def rigid_piston(mbs, case, lay, velocity, gravity, i: int) -> Part:
+    """Piston rod: interfaces 'head' (coincident with C at touchdown) and 'pad' (F)."""
+    lg = case.leg
+    u = lay["u"]
+    return add_rigid_part(
+        mbs, f"piston_{i + 1}", mass_kg=lg.piston_mass_kg,
+        inertia_kg_m2=rod_inertia(lg.piston_mass_kg, lg.piston_rod_length_m,
+                                  0.5 * lg.strut_outer_radius_m, thin_wall=False),
+        com_m=lay["F"] - 0.5 * lg.piston_rod_length_m * u, rotation=frame_from_axis(u, lay["e_r"]),
+        velocity_m_s=velocity, gravity_m_s2=gravity,
+        interfaces={"head": lay["C"], "pad": lay["F"]})
+
+
+def rigid_aux_beam(mbs, case, lay, velocity, gravity, i: int) -> Part:
+    """Auxiliary beam: interfaces 'rocket' (B) and 'pad' (F)."""
+    lg = case.leg
+    axis = lay["F"] - lay["B"]
+    return add_rigid_part(
         mbs, f"aux_beam_{i + 1}", mass_kg=lg.aux_beam_mass_kg,
-        inertia_kg_m2=rod_inertia(lg.aux_beam_mass_kg, float(np.linalg.norm(aux_axis)),
+        inertia_kg_m2=rod_inertia(lg.aux_beam_mass_kg, float(np.linalg.norm(axis)),
                                   0.5 * lg.strut_outer_radius_m, thin_wall=True),
-        com_m=0.5 * (lay["B"] + lay["F"]), rotation=frame_from_axis(aux_axis, lay["e_z"]),
+        com_m=0.5 * (lay["B"] + lay["F"]), rotation=frame_from_axis(axis, lay["e_z"]),
         velocity_m_s=velocity, gravity_m_s2=gravity,
         interfaces={"rocket": lay["B"], "pad": lay["F"]})
-    parts["footpad"] = add_rigid_part(
+
+
+def rigid_footpad(mbs, case, lay, velocity, gravity, i: int) -> Part:
+    """Footpad disc: interfaces 'joint' and 'aux' (both at F) and 'sole' (contact point)."""
+    lg = case.leg
+    return add_rigid_part(
         mbs, f"footpad_{i + 1}", mass_kg=lg.footpad_mass_kg,
         inertia_kg_m2=disc_inertia(lg.footpad_mass_kg, lg.footpad_radius_m, lg.footpad_height_m),
         com_m=lay["pad_centre"], rotation=frame_from_axis(lay["e_z"], lay["e_r"]),
         velocity_m_s=velocity, gravity_m_s2=gravity,
         interfaces={"joint": lay["F"], "aux": lay["F"], "sole": lay["sole"]})
-    return parts
 
 
-def _leg_parts(model: str):
+def rigid_leg_parts(mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
+    return {"strut": rigid_strut(mbs, case, lay, velocity, gravity, i),
+            "piston": rigid_piston(mbs, case, lay, velocity, gravity, i),
+            "aux_beam": rigid_aux_beam(mbs, case, lay, velocity, gravity, i),
+            "footpad": rigid_footpad(mbs, case, lay, velocity, gravity, i)}
+
+
+def _leg_parts(model: str, case):
+    """Leg-part factory ``(mbs, case, layout, velocity, gravity, i) -> {name: Part}``."""
     if model == "rigid":
-        return _rigid_leg_parts
+        return rigid_leg_parts
     if model == "flexible":
         try:
-            from flexland.engine.exudyn.lander_flexible import flexible_leg_parts
+            from flexland.engine.exudyn.lander_flexible import FlexibleLegFactory
         except ImportError as exc:
             raise UserInputError(f"--model flexible for rlv_lander: not built yet ({exc})") from None
-        return flexible_leg_parts
+        return FlexibleLegFactory(case)
     raise UserInputError(f"--model {model!r}: expected 'rigid' or 'flexible'")
 
 
 def build(case: sysdef.LanderCase, model: str = "rigid"):
     """Return (SystemContainer, mbs, handles) with parts, legs' connectors and layouts."""
-    make_leg = _leg_parts(model)
+    make_leg = _leg_parts(model, case)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     td = case.touchdown
@@ -125,18 +146,23 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
     keep: list = []
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
     layouts = [leg_layout(case, i, rot, trans) for i in range(sysdef.N_LEGS)]
+    leg_parts = [make_leg(mbs, case, lay, velocity, gravity, i) for i, lay in enumerate(layouts)]
+    # the body takes the rest of the Table-1 total, whatever the (rigid or FE) leg masses are
+    body_mass = case.vehicle.total_mass_kg - sum(p.mass_kg for lp in leg_parts for p in lp.values())
+    if body_mass <= 0:
+        raise UserInputError(f"key 'vehicle.total_mass_kg' = {case.vehicle.total_mass_kg!r}: "
+                             "expected > the mass of the four legs")
     v = case.vehicle
     rocket_if = {}
     for i, lay in enumerate(layouts):
         rocket_if[f"A{i + 1}"], rocket_if[f"B{i + 1}"] = lay["A"], lay["B"]
     rocket = add_rigid_part(
-        mbs, "rocket", mass_kg=case.body_mass_kg(),
+        mbs, "rocket", mass_kg=body_mass,
         inertia_kg_m2=np.diag([v.inertia_xx_kg_m2, v.inertia_yy_kg_m2, v.inertia_zz_kg_m2]),
         com_m=rot @ np.array([0.0, 0.0, v.cg_height_m]) + trans, rotation=rot,
         velocity_m_s=velocity, gravity_m_s2=gravity, interfaces=rocket_if)
     legs = []
-    for i, lay in enumerate(layouts):
-        parts = make_leg(mbs, case, lay, velocity, gravity, i)
+    for i, (lay, parts) in enumerate(zip(layouts, leg_parts)):
         mk = {k: p.markers for k, p in parts.items()}
         mbs.CreateRevoluteJoint(itemNumbers=[rocket.markers[f"A{i + 1}"], mk["strut"]["hinge"]],
                                 position=[], axis=list(lay["e_t"]), show=False)
@@ -198,7 +224,7 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
     t, chans = channels_from_sensors(mbs, case, handles, sens)
     meta = {"engine": "exudyn", "exudyn_version": exu.__version__, "model": model,
             "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
-            "solver": case.simulation.solver, "body_mass_kg": case.body_mass_kg(),
+            "solver": case.simulation.solver, "body_mass_kg": handles["rocket"].mass_kg,
             "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
     del handles["keep"]
-    return Result(t, chans, dict(sysdef.CHANNEL_UNITS), meta)
+    return Result(t, chans, {k: sysdef.CHANNEL_UNITS[k] for k in chans}, meta)
