@@ -47,8 +47,7 @@ def main(args) -> int:
     import dataclasses
 
     from flexland.errors import UserInputError
-    from flexland.study.response_surface import FORMS
-    from flexland.study.spec import SurfaceSpec, build_spec
+    from flexland.study.spec import SurfaceSpec, build_spec, check_surface
 
     if args.workers is not None and args.workers < 0:
         raise UserInputError(f"--workers {args.workers}: expected >= 0")
@@ -59,11 +58,8 @@ def main(args) -> int:
     extra = []
     for text in args.surface:
         resp, _, form = text.partition(":")
-        form = form or "nsf"
-        if form not in FORMS:
-            raise UserInputError(f"--surface {text!r}: form {form!r}: expected one of "
-                                 f"{', '.join(FORMS)}")
-        extra.append(SurfaceSpec(resp, form, ()))
+        extra.append(SurfaceSpec(resp, form or "nsf", ()))
+        check_surface(extra[-1], spec.design.keys, spec.channel_metrics, f"--surface {text!r}")
     if extra:
         spec = dataclasses.replace(spec, surfaces=spec.surfaces + tuple(extra))
     if args.scheduler:  # fail fast, before anything is written

@@ -87,6 +87,30 @@ class StudySpec:
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def known_metrics(channel_metrics=()) -> list[str]:
+    """Metric names a study can produce (core, requested channel extrema, automatic ones)."""
+    from flexland.study.executors import AUTO_CHANNEL_METRICS
+    from flexland.study.store import METRIC_UNITS
+
+    extra = [f"{m}_{c}" for m, c in tuple(channel_metrics) + AUTO_CHANNEL_METRICS]
+    return list(dict.fromkeys(list(METRIC_UNITS) + extra))
+
+
+def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str) -> None:
+    from flexland.study.response_surface import FORMS
+
+    names = known_metrics(channel_metrics)
+    if s.response not in names:
+        close = difflib.get_close_matches(s.response, names, n=1, cutoff=0.5)
+        hint = f" (did you mean '{close[0]}'?)" if close else f"; expected one of {', '.join(names)}"
+        raise UserInputError(f"{where}: unknown response '{s.response}'{hint}")
+    if s.form not in FORMS:
+        raise UserInputError(f"{where}: form {s.form!r}: expected one of {', '.join(FORMS)}")
+    for k in s.keys:
+        if k not in keys:
+            raise UserInputError(f"{where}: key '{k}' is not varied")
+
+
 # ----------------------------------------------------------------------------- parsing
 def _number(text: str, arg: str, what: str) -> float:
     try:
@@ -372,11 +396,9 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
         _check_endpoints(case_raw, src, fixed, k, lo, hi, "--dist" if d else "--vary",
                          k in int_keys)
 
-    for s in surfaces:
-        for k in s.keys:
-            if k not in des.keys:
-                raise UserInputError(f"{study}: [[surface]] key '{k}' is not varied")
     chan = tuple(dict.fromkeys(tuple(tmetrics) + tuple(parse_metric(m) for m in metrics)))
+    for s in surfaces:
+        check_surface(s, des.keys, chan, f"{study}: [[surface]]")
     lims = tuple(tlimits) + tuple(parse_limit(x) for x in limits)
     return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
                      tuple(surfaces), name, chan, lims, reference, src)

@@ -81,6 +81,13 @@ def test_failing_sample_is_recorded_not_fatal(tmp_path, capsys):
     (["--dist", "buffer.seal_friction_n=normal:300:30"], "need --lhs N or --mc N"),
     (["--lhs", "0", "--vary", "carriage.mass_kg=1000:1500"], "--lhs 0"),
     (["--vary", "carriage.mass_kg=1000:1500:2", "--set", "carriage.mas_kg=1"], "carriage.mas_kg"),
+    (["--vary", "carriage.mass_kg=1000:1500:8", "--surface", "peak_acel_g"],
+     "did you mean 'peak_accel_g'"),
+    (["--vary", "carriage.mass_kg=1000:1500:8", "--surface", "peak_accel_g:quartic"],
+     "form 'quartic'"),
+    (["--vary", "carriage.mass_kg=1000:1500:8", "--limit", "peak_accel_g=4"], "--limit"),
+    (["--vary", "carriage.mass_kg=1000:1500:8", "--metric", "mean:accel"], "MODE:CHANNEL"),
+    (["--vary", "carriage.mass_kg=1000:1500:8", "--workers", "-1"], "--workers -1"),
 ])
 def test_bad_arguments_one_line_exit_2_nothing_written(tmp_path, capsys, argv, needle):
     out = tmp_path / "out"
