@@ -18,7 +18,12 @@ def main(args) -> int:
     _, summary = run_case(args.case, model=args.model, overrides=args.overrides,
                           out_dir=args.out, progress=False)
     pk = summary["peaks"]
-    parts = [f"{k} {v['value']:.4g} {v['unit']} at {v['time_s'] * 1e3:.1f} ms" for k, v in pk.items()]
+    main = [k for k in ("accel", "strut_force", "stroke", "ground_force") if k in pk]
+    parts = [f"{k} {pk[k]['value']:.4g} {pk[k]['unit']} at {pk[k]['time_s'] * 1e3:.1f} ms" for k in main]
+    if "peak_accel_g" in summary:
+        parts[0] += f" ({summary['peak_accel_g']:.3f} g)"
+    if len(main) < len(pk):
+        parts.append(f"per-leg peaks in summary.json")
     print(f"{summary['case']} ({summary['model']}): " + "; ".join(parts))
     if "energy" in summary:
         print(f"energy balance error {summary['energy']['relative_error'] * 100:.3f} % of impact energy;"
