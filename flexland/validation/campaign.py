@@ -22,7 +22,8 @@ Peak-only runs (a peaks table, e.g. a paper's test table) replace ``file`` by ``
     peaks = {peak_accel_g = 2.91, peak_strut_force_n = 0.988e5, max_stroke_m = 0.0998}
 
 or name a CSV table at top level: ``peaks_file = "peaks.csv"`` with columns ``name, role``,
-peak keys, and condition columns (any column with a ``.`` in its name is a dotted case key).
+optional ``case``, peak keys, and condition columns (any column with a ``.`` in its name is a
+dotted case key). Any run may name its own ``case`` (e.g. another landing condition).
 Peak keys: ``peak_<channel>_<unit>`` / ``max_<channel>_<unit>`` with unit ``g``, ``n``,
 ``m``, ``m_s2`` and channel optionally suffixed by a leg number (``peak_strut_force_1_n``).
 ``peaks_uncertainty`` (relative, default 0.03) states the 1-sigma uncertainty of table peaks.
@@ -47,7 +48,7 @@ PEAK_UNITS = {"g": G0, "n": 1.0, "m": 1.0, "m_s2": 1.0}
 _PEAK_RE = re.compile(r"^(peak|max)_(?P<ch>[a-z_]+?)(?P<leg>_\d+)?_(?P<unit>g|n|m_s2|m)$")
 _TOP_KEYS = {"case", "description", "run", "sensors", "analysis", "peaks_file", "peaks_uncertainty",
              "notes", "name"}
-_RUN_KEYS = {"file", "role", "condition", "name", "peaks", "notes"}
+_RUN_KEYS = {"file", "role", "condition", "name", "peaks", "notes", "case"}
 _SENSOR_KEYS = {"lowpass_hz", "gain_known", "order"}
 
 
@@ -60,6 +61,7 @@ class Run:
     channels: dict = field(default_factory=dict)  # channel -> samples (SI)
     peaks: dict = field(default_factory=dict)  # peak key -> value in the key's unit
     source: str = ""
+    case_source: str = ""  # per-run case (e.g. another landing condition); "" = campaign case
 
     @property
     def is_peaks(self) -> bool:
@@ -83,7 +85,7 @@ class Campaign:
         """The run's case: campaign case + run condition + extra overrides (e.g. a cause)."""
         ov = dict(run.condition)
         ov.update(extra or {})
-        return load_case(self.case_source, ov)
+        return load_case(run.case_source or self.case_source, ov)
 
 
 def parse_peak_key(key: str) -> tuple[str, str, float] | None:
@@ -187,7 +189,7 @@ def _role(where: str, role) -> str:
     return role
 
 
-def _load_peaks_table(path: Path, case_source: str) -> list:
+def _load_peaks_table(path: Path, case_source: str, toml: Path) -> list:
     if not path.is_file():
         raise UserInputError(f"{path}: file not found")
     with open(path, newline="") as fh:
@@ -199,7 +201,7 @@ def _load_peaks_table(path: Path, case_source: str) -> list:
         if col not in header:
             raise UserInputError(f"{path}: line 1: missing column {col!r}")
     for j, h in enumerate(header, start=1):
-        if h in ("name", "role", "notes") or "." in h:
+        if h in ("name", "role", "notes", "case") or "." in h:
             continue
         if parse_peak_key(h) is None:
             raise UserInputError(f"{path}: line 1, column {j}: unknown peak key {h!r}")
@@ -211,7 +213,7 @@ def _load_peaks_table(path: Path, case_source: str) -> list:
         rec = dict(zip(header, (c.strip() for c in row)))
         peaks, cond = {}, {}
         for h, cell in rec.items():
-            if h in ("name", "role", "notes") or cell == "":
+            if h in ("name", "role", "notes", "case") or cell == "":
                 continue
             try:
                 v = float(cell)
@@ -220,10 +222,25 @@ def _load_peaks_table(path: Path, case_source: str) -> list:
             if not math.isfinite(v):
                 raise UserInputError(f"{where}, column '{h}': {cell!r} (NaN/inf not allowed)")
             (cond if "." in h else peaks)[h] = v
-        cond = _check_condition(where, case_source, cond)
+        run_case = _resolve_case(path, path.parent, rec["case"], f"line {i} case") if rec.get("case") else ""
+        cond = _check_condition(where, run_case or case_source, cond)
         runs.append(Run(rec["name"], _role(where, rec["role"]), cond,
-                        peaks=_check_peaks(where, peaks), source=str(path)))
+                        peaks=_check_peaks(where, peaks), source=str(path), case_source=run_case))
     return runs
+
+
+def _resolve_case(toml: Path, d: Path, case_source, key: str = "case") -> str:
+    if not isinstance(case_source, str):
+        raise UserInputError(f"{toml}: key {key!r} = {case_source!r}: expected a case name or path")
+    rel = d / case_source
+    if case_source.endswith(".toml") and rel.is_file():
+        case_source = str(rel)
+    try:
+        resolve_case_path(case_source)
+        load_case(case_source)
+    except UserInputError as exc:
+        raise UserInputError(f"{toml}: key {key!r}: {exc}") from None
+    return case_source
 
 
 def load_campaign(directory: str | Path) -> Campaign:
@@ -238,15 +255,7 @@ def load_campaign(directory: str | Path) -> Campaign:
             raise UserInputError(f"{toml}: unknown key {k!r} (expected {', '.join(sorted(_TOP_KEYS))})")
     if "case" not in raw or not isinstance(raw["case"], str):
         raise UserInputError(f"{toml}: missing key 'case' (a case name or case file path)")
-    case_source = raw["case"]
-    rel = d / case_source
-    if case_source.endswith(".toml") and rel.is_file():
-        case_source = str(rel)
-    try:
-        resolve_case_path(case_source)
-        load_case(case_source)
-    except UserInputError as exc:
-        raise UserInputError(f"{toml}: key 'case': {exc}") from None
+    case_source = _resolve_case(toml, d, raw["case"])
     sensors = raw.get("sensors", {})
     for ch, spec in sensors.items():
         if not _known_channel(ch):
@@ -268,7 +277,8 @@ def load_campaign(directory: str | Path) -> Campaign:
             if k not in _RUN_KEYS:
                 raise UserInputError(f"{where}: unknown key {k!r} (expected {', '.join(sorted(_RUN_KEYS))})")
         role = _role(where, spec.get("role", "calibrate"))
-        cond = _check_condition(where, case_source, spec.get("condition", {}))
+        run_case = _resolve_case(toml, d, spec["case"], f"run {i} case") if "case" in spec else ""
+        cond = _check_condition(where, run_case or case_source, spec.get("condition", {}))
         if "file" in spec and "peaks" in spec:
             raise UserInputError(f"{where}: give either 'file' or 'peaks', not both")
         if "file" in spec:
@@ -281,9 +291,10 @@ def load_campaign(directory: str | Path) -> Campaign:
             run = Run(name, role, cond, peaks=_check_peaks(where, spec["peaks"]), source=str(toml))
         else:
             raise UserInputError(f"{where}: missing key 'file' (time series) or 'peaks' (peak table)")
+        run.case_source = run_case
         runs.append(run)
     if "peaks_file" in raw:
-        runs += _load_peaks_table(d / raw["peaks_file"], case_source)
+        runs += _load_peaks_table(d / raw["peaks_file"], case_source, toml)
     for r in runs:
         if r.name in seen:
             raise UserInputError(f"{toml}: duplicated run name {r.name!r}")

@@ -107,7 +107,9 @@ class Evaluator:
         out = {}
         for key in run.peaks:
             ch, _, unit = parse_peak_key(key)
-            out[key] = peak(res.time_s, res.channels[ch])[0] / unit
+            legs = [c for c in res.channels if c.startswith(ch + "_") and c[len(ch) + 1:].isdigit()]
+            names = [ch] if ch in res.channels else legs  # no unsuffixed channel: max over legs
+            out[key] = max(peak(res.time_s, res.channels[c])[0] for c in names) / unit
         return out
 
     # -- evaluation ------------------------------------------------------------------

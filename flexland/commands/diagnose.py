@@ -1,0 +1,32 @@
+"""``flexland diagnose CAMPAIGN_DIR --out DIR [--workers N] [--cause ID ...]``."""
+from __future__ import annotations
+
+
+def add_parser(sub):
+    p = sub.add_parser("diagnose", help="name the physical cause of a model/measurement misfit")
+    p.add_argument("campaign", help="campaign directory (campaign.toml + CSV files)")
+    p.add_argument("--out", required=True, help="output directory (diagnosis.json, report.md)")
+    p.add_argument("--workers", type=int, default=2, help="parallel fit processes (default 2)")
+    p.add_argument("--cause", action="append", default=None, metavar="ID",
+                   help="restrict the candidates to these cause ids (repeatable)")
+    p.add_argument("--no-iso", action="store_true", help="skip the ISO/TS 18571 ratings")
+    return p
+
+
+def main(args) -> int:
+    from flexland.errors import UserInputError
+    from flexland.validation.causes import ALL_IDS
+    from flexland.validation.diagnose import diagnose
+
+    for c in args.cause or []:
+        if c not in ALL_IDS:
+            raise UserInputError(f"--cause {c!r}: expected one of {', '.join(ALL_IDS)}")
+    if args.workers < 1:
+        raise UserInputError(f"--workers {args.workers}: expected >= 1")
+    doc = diagnose(args.campaign, args.out, workers=args.workers, causes=args.cause,
+                   iso=not args.no_iso)
+    b, x = doc["baseline"], doc["extended"]
+    err = "validate" if b["validate_error"] is not None else "calibrate"
+    print(f"cause: {doc['cause']}; {err} error {b[err + '_error']:.4f} -> {x[err + '_error']:.4f} "
+          f"(gain {100 * doc['gain']:.1f} %); wrote {args.out}/diagnosis.json, report.md")
+    return 0

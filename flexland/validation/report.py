@@ -1,0 +1,161 @@
+"""``report.md`` and figures of a diagnosis: measured vs baseline vs extended per channel and
+run, residuals, ranking table, per-channel metrics (NRMSE, peaks, Sprague-Geers, ISO 18571)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from flexland.validation.causes import catalog
+from flexland.validation.metrics import channel_metrics
+
+UNITS = {"accel": ("g", 1 / 9.80665), "strut_force": ("kN", 1e-3), "stroke": ("mm", 1e3),
+         "ground_force": ("kN", 1e-3)}
+
+
+def _unit(ch: str):
+    base = ch.rstrip("0123456789").rstrip("_")
+    return UNITS.get(base, ("SI", 1.0))
+
+
+def _series(ev, e, name: str):
+    rd = ev.prepared[name]
+    tq = rd.t - e.offsets_s[name]
+    return tq, {c: e.traces[name][c].at(tq) * e.gains.get(c, 1.0) for c in rd.y}
+
+
+def _plot_run(path: Path, ev, name: str, role: str, base, ext, ext_label: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rd = ev.prepared[name]
+    chans = list(rd.y)
+    fig, axes = plt.subplots(2, len(chans), figsize=(4.2 * len(chans), 6.0), sharex=True,
+                             squeeze=False, gridspec_kw={"height_ratios": [2, 1]})
+    tb, mb = _series(ev, base, name)
+    te, me = _series(ev, ext, name) if ext is not None else (None, None)
+    for j, c in enumerate(chans):
+        u, f = _unit(c)
+        ax, axr = axes[0, j], axes[1, j]
+        ax.plot(tb * 1e3, rd.y[c] * f, "k.", ms=1.5, label="measured (filtered)")
+        ax.plot(tb * 1e3, mb[c] * f, "C0-", lw=1.2, label="baseline")
+        axr.plot(tb * 1e3, (mb[c] - rd.y[c]) * f, "C0-", lw=0.8)
+        if ext is not None:
+            ax.plot(te * 1e3, me[c] * f, "C3--", lw=1.2, label=ext_label)
+            axr.plot(te * 1e3, (me[c] - rd.y[c]) * f, "C3-", lw=0.8)
+        ax.set_title(f"{c} [{u}]")
+        axr.set_xlabel("time from touchdown [ms]")
+        axr.axhline(0, color="0.6", lw=0.5)
+        ax.grid(alpha=0.3)
+        axr.grid(alpha=0.3)
+    axes[1, 0].set_ylabel("model - measured")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{name} ({role})")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _plot_ranking(path: Path, doc: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rk = doc["ranking"]
+    if not rk:
+        return
+    fig, ax = plt.subplots(figsize=(6, 0.5 + 0.45 * len(rk)))
+    names = [e["cause"] for e in rk][::-1]
+    vals = [100 * e["score"] for e in rk][::-1]
+    ax.barh(names, vals, color=["C3" if n == doc["cause"] else "C0" for n in names])
+    ax.axvline(100 * doc["decision"]["min_gain"], color="k", ls=":", lw=1)
+    ax.set_xlabel("error reduction vs baseline [%]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _metrics(ev, e, iso: bool) -> dict:
+    out = {}
+    for name in e.traces:
+        tq, m = _series(ev, e, name)
+        sel = tq >= 0
+        out[name] = {c: channel_metrics(tq[sel], m[c][sel], ev.prepared[name].y[c][sel], iso)
+                     for c in m}
+    return out
+
+
+def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = True) -> dict:
+    """Write figures and report.md; return the per-run, per-channel metrics."""
+    reg = catalog()
+    top = doc["ranking"][0] if doc["ranking"] else None
+    ext_id = doc["cause"] or (top["cause"] if top else None)
+    ext_label = (f"extended: {ext_id}" if doc["cause"] else f"best (not named): {ext_id}")
+    ext_cal = ext_val = None
+    if ext_id:
+        params = next(e["params"] for e in doc["ranking"] if e["cause"] == ext_id)
+        ext_cal = ev.evaluate(reg[ext_id], params, "calibrate", keep_traces=True)
+        if base_val is not None:
+            ext_val = ev.evaluate(reg[ext_id], params, "validate", gains=ext_cal.gains,
+                                  keep_traces=True)
+    metrics = {"baseline": _metrics(ev, base, iso)}
+    if base_val is not None:
+        metrics["baseline"].update(_metrics(ev, base_val, iso))
+    if ext_cal is not None:
+        metrics["extended"] = _metrics(ev, ext_cal, iso)
+        if ext_val is not None:
+            metrics["extended"].update(_metrics(ev, ext_val, iso))
+    figs = []
+    for role, b, x in (("calibrate", base, ext_cal), ("validate", base_val, ext_val)):
+        if b is None:
+            continue
+        for name in b.traces:
+            p = out / f"run_{name}.png"
+            _plot_run(p, ev, name, role, b, x, ext_label)
+            figs.append(p.name)
+    _plot_ranking(out / "ranking.png", doc)
+    lines = [f"# Diagnosis of `{camp.directory}`", "",
+             f"**Named cause: {doc['cause'] or 'none (null)'}** — {doc['decision']['reason']}.", ""]
+    b, x = doc["baseline"], doc["extended"]
+    fmt = lambda v: "n/a" if v is None else f"{v:.4f}"  # noqa: E731
+    lines += ["| model | calibrate error | validate error |", "|---|---|---|",
+              f"| baseline (nominal case) | {fmt(b['calibrate_error'])} | {fmt(b['validate_error'])} |",
+              f"| extended ({doc['cause'] or '-'}) | {fmt(x['calibrate_error'])} | "
+              f"{fmt(x['validate_error'])} |", "",
+              f"Gain (relative reduction of the validate error): {100 * doc['gain']:.1f} %. "
+              "Errors are mean NRMSE over runs and channels after alignment (fitted trigger "
+              f"offset), per-channel gauge gains and the same {doc['settings']['lowpass_hz']:g} Hz "
+              "zero-phase low-pass on model and data.", "",
+              "## Ranking", "", "![ranking](ranking.png)", "",
+              "| # | cause | score (error reduction) | dBIC | dAIC | fitted parameters | evidence |",
+              "|---|---|---|---|---|---|---|"]
+    for i, e in enumerate(doc["ranking"], start=1):
+        ps = ", ".join(f"{k} = {v:.4g}" for k, v in e["params"].items())
+        lines.append(f"| {i} | {e['cause']} | {100 * e['score']:.1f} % | {e['delta_bic']:.1f} | "
+                     f"{e['delta_aic']:.1f} | {ps} | {e['evidence']} |")
+    for cid, why in doc["not_applicable"].items():
+        lines.append(f"| - | {cid} | not applicable | | | | {why} |")
+    lines += ["", "## Nuisance parameters (sensor artefacts, not causes)", "",
+              "| run | touchdown in data time [ms] |", "|---|---|"]
+    lines += [f"| {k} | {1e3 * v:.2f} |" for k, v in doc["nuisance"]["offsets_s"].items()]
+    lines += ["", "Gauge gains (baseline fit): " + ", ".join(
+        f"{k} {v:.3f}" for k, v in doc["nuisance"]["gains"].items()), "",
+        "## Metrics per run and channel", "",
+        "| run | channel | model | NRMSE | peak error | peak-time error [ms] | S&G M | S&G P | S&G C | ISO 18571 |",
+        "|---|---|---|---|---|---|---|---|---|---|"]
+    for model, per_run in metrics.items():
+        for run, chans in per_run.items():
+            for c, m in chans.items():
+                sg = m["sprague_geers"]
+                iso_v = m.get("iso18571")
+                lines.append(f"| {run} | {c} | {model} | {m['nrmse']:.4f} | "
+                             f"{100 * m['peak_rel_error']:+.2f} % | {1e3 * m['peak_time_error_s']:+.2f} | "
+                             f"{sg['magnitude']:+.4f} | {sg['phase']:.4f} | {sg['comprehensive']:.4f} | "
+                             f"{'n/a' if iso_v is None else f'{iso_v:.3f}'} |")
+    lines += ["", "## Figures (measured vs baseline vs extended; residuals below)", ""]
+    lines += [f"![{f}]({f})" for f in figs]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    return metrics
