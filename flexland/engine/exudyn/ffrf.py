@@ -22,6 +22,7 @@ Public API
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import exudyn as exu
 import exudyn.itemInterface as eii
@@ -41,11 +42,11 @@ from flexland.engine.exudyn.ffrf_invariants import (
 )
 from flexland.fem.reduced_body import ReducedBody
 
-_NODE_TYPES = {
+_NODE_TYPES = MappingProxyType({
     "euler_parameters": exu.NodeType.RotationEulerParameters,
     "rotation_vector": exu.NodeType.RotationRotationVector,
     "tait_bryan": exu.NodeType.RotationRxyz,
-}
+})
 
 
 @dataclass(frozen=True)
@@ -251,7 +252,7 @@ def flexible_state(mbs, handle: FlexibleBodyHandle) -> dict:
             "center_of_mass_velocity_m_s": com_vel, "momentum_kg_m_s": inv.mass_kg * com_vel}
 
 
-_STATE_OUTPUTS = {
+_STATE_OUTPUTS = MappingProxyType({
     "frame_position_m": ("rigid_node", exu.OutputVariableType.Position),
     "frame_velocity_m_s": ("rigid_node", exu.OutputVariableType.Velocity),
     "frame_acceleration_m_s2": ("rigid_node", exu.OutputVariableType.Acceleration),
@@ -259,7 +260,7 @@ _STATE_OUTPUTS = {
     "angular_velocity_local_rad_s": ("rigid_node", exu.OutputVariableType.AngularVelocityLocal),
     "q": ("modal_node", exu.OutputVariableType.Coordinates),
     "q_t": ("modal_node", exu.OutputVariableType.Coordinates_t),
-}
+})
 
 
 def add_state_sensors(mbs, handle: FlexibleBodyHandle, outputs=tuple(_STATE_OUTPUTS)) -> dict:

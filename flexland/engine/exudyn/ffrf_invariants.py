@@ -25,6 +25,7 @@ import scipy.sparse as sp
 
 # Regular tetrahedron vertex directions (unit length, centroid at the origin).
 _TETRA = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]]) / np.sqrt(3.0)
+_TETRA.setflags(write=False)
 
 
 def skew_stack(v: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ from flexland.fem.reduced_body import ReducedBody
 
 # part x axis -> global -z: end_a on top, end_b at the bottom
 PART_TO_VERTICAL = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+PART_TO_VERTICAL.setflags(write=False)
 
 
 @dataclass
