@@ -46,3 +46,21 @@ def test_restricted_basis_equals_full_node_version(beam, load):
     u_r = exudyn_tip_displacement(beam, LOADS_N[load], "restricted")
     u_f = exudyn_tip_displacement(beam, LOADS_N[load], "full")
     assert np.linalg.norm(u_r - u_f) <= 1e-3 * np.linalg.norm(u_f)
+
+
+def test_node_position_markers_follow_the_fe_displacement(beam):
+    """MarkerSuperElementPosition at FE output nodes (restricted basis) = full basis = full FE solve."""
+    force = LOADS_N["oblique"]
+    nodes = [int(i) for i in beam.interface("end_b").node_indices[:3]] + [int(np.argmin(np.abs(beam.nodes_m[:, 0] - 0.5)))]
+    pos = {}
+    for basis in ("restricted", "full"):
+        m = build_cantilever(beam, beam.interface("end_a").reference_point_m, force_n=force, basis=basis,
+                             output_node_indices=nodes)
+        solve_static(m)
+        pos[basis] = np.array([marker_position(m, m.info["node_markers"][n]) for n in nodes]) - beam.nodes_m[nodes]
+    assert np.abs(pos["restricted"] - pos["full"]).max() <= 1e-9 * np.abs(pos["full"]).max()
+    # end_b nodes move rigidly with the RBE2 interface: t + theta x r from the full FE solve
+    t_theta = full_static_rbe2(beam, "end_a", "end_b", force)
+    r = beam.nodes_m[nodes[:3]] - beam.interface("end_b").reference_point_m
+    expected = t_theta[:3] + np.cross(t_theta[3:], r)
+    assert np.abs(pos["restricted"][:3] - expected).max() <= 1e-6 * np.abs(expected).max()

@@ -16,6 +16,7 @@ from flexland.engine.exudyn.ffrf import (
     PreparedFlexibleBody,
     _NODE_TYPES,
     add_flexible_body,
+    add_node_position_marker,
     add_state_sensors,
     prepare_flexible_body,
     configure_implicit_solver,
@@ -44,7 +45,8 @@ def _ground_marker(mbs, point):
 def build_cantilever(body: ReducedBody | PreparedFlexibleBody, reference_point_a_m, *, force_n=(0, 0, 0),
                      basis="restricted", damping_ratio=0.0, gravity_m_s2=(0, 0, 0), output_node_indices=(),
                      force_user_function=None) -> Model:
-    """Flexible body with interface end_a clamped to ground by a GenericJoint, a force on end_b."""
+    """Flexible body with interface end_a clamped to ground by a GenericJoint, a force on end_b.
+    ``info["node_markers"]``: FE node -> MarkerSuperElementPosition for ``output_node_indices``."""
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     h = add_flexible_body(mbs, body, basis=basis, damping_ratio=damping_ratio, gravity_m_s2=gravity_m_s2,
@@ -54,8 +56,9 @@ def build_cantilever(body: ReducedBody | PreparedFlexibleBody, reference_point_a
                                    visualization=eii.VGenericJoint(show=False)))
     load_kw = {"loadVectorUserFunction": force_user_function} if force_user_function else {}
     load = mbs.AddLoad(eii.LoadForceVector(markerNumber=h.marker("end_b"), loadVector=list(map(float, force_n)), **load_kw))
+    node_markers = {int(n): add_node_position_marker(mbs, h, int(n)) for n in output_node_indices}
     mbs.Assemble()
-    return Model(sc, mbs, h, {"load": load})
+    return Model(sc, mbs, h, {"load": load, "node_markers": node_markers})
 
 
 def solve_static(model: Model) -> None:
