@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import logging
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,7 +17,10 @@ from flexland.fem.part import Part, load_part, part_from_dict
 ROOT = Path(__file__).resolve().parents[2]
 TUBE_FILE = ROOT / "fem_meshes" / "tube_slender.toml"
 TUBE_TEST_MESH_M = 0.02  # 51k DOF: frequencies within 0.4 % of Timoshenko, mass within 0.01 %
+TUBE_TRANSIENT_MESH_M = 0.03  # 26k DOF: the full-model Newmark run stays a few seconds
 logging.getLogger("skfem").setLevel(logging.WARNING)
+# the machine is shared: OpenMP spin-waiting with 2 MKL threads under load is 3x slower
+os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 
 @dataclass(frozen=True)
@@ -30,15 +34,29 @@ class TubeModel:
     free_free_vecs: np.ndarray
 
 
-@pytest.fixture(scope="session")
-def tube_model() -> TubeModel:
-    part = load_part(TUBE_FILE).with_mesh_size(TUBE_TEST_MESH_M)
+def _tube(mesh_size_m: float, n_free_free: int) -> TubeModel:
+    part = load_part(TUBE_FILE).with_mesh_size(mesh_size_m)
     mesh = mesh_part(part)
     fe = assemble(mesh, part.material)
     sets = interface_node_sets(part, mesh.nodes_m)
     cb = craig_bampton(fe.mass, fe.stiffness, mesh.nodes_m, list(sets.values()), 12)
-    lam, vecs = free_free_eigen(fe.mass, fe.stiffness, 8, 0.05 * cb.fixed_interface_eigenvalues[0])
+    lam, vecs = np.zeros(0), np.zeros((fe.mass.shape[0], 0))
+    if n_free_free:
+        lam, vecs = free_free_eigen(fe.mass, fe.stiffness, n_free_free,
+                                    0.05 * cb.fixed_interface_eigenvalues[0])
     return TubeModel(part, mesh, fe, sets, cb, to_hz(lam), vecs)
+
+
+@pytest.fixture(scope="session")
+def tube_model() -> TubeModel:
+    """Slender steel tube (fem_meshes/tube_slender.toml) at 0.02 m, 12 CB modes, 8 free-free."""
+    return _tube(TUBE_TEST_MESH_M, 8)
+
+
+@pytest.fixture(scope="session")
+def coarse_tube_model() -> TubeModel:
+    """The same tube at 0.03 m for the full-model transient."""
+    return _tube(TUBE_TRANSIENT_MESH_M, 0)
 
 
 @pytest.fixture(scope="session")

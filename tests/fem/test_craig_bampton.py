@@ -54,8 +54,8 @@ def _unit(n, value):
     return f
 
 
-def test_cb_transient_matches_full_model(tube_model):
-    errors = _transient(tube_model, [0, 4, 12])
+def test_cb_transient_matches_full_model(coarse_tube_model):
+    errors = _transient(coarse_tube_model, [0, 4, 12])
     peak12, rms12 = errors[-1]
     assert peak12.max() < 0.02  # tip and mid-span peaks within 2 % at 12 modes
     rms = [e[1][1] for e in errors]  # mid-span history error falls as modes are added
