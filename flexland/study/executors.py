@@ -133,17 +133,25 @@ class SerialExecutor:
 
 
 class LocalExecutor:
-    """A pool of ``workers`` local processes (forkserver: no inherited threads or locks)."""
+    """A pool of ``workers`` local processes (forkserver: no inherited threads or locks).
+
+    A worker that dies inside a sample (segfault, abort, out of memory) breaks the pool; the
+    pool is restarted, the samples that had started are rerun one at a time, and the one
+    that kills its worker again is recorded as failed. The others are not affected.
+    """
     name = "local"
 
     def __init__(self, workers: int | None = None):
         self.workers = int(workers or os.cpu_count() or 1)
         self._pool = None
 
-    def __enter__(self):
+    def _start(self):
         methods = multiprocessing.get_all_start_methods()
         ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
         self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+
+    def __enter__(self):
+        self._start()
         return self
 
     def __exit__(self, *exc):
@@ -155,13 +163,57 @@ class LocalExecutor:
         list(self._pool.map(_warm, range(self.workers)))
 
     def map_unordered(self, fn, tasks: Iterable) -> Iterator[dict]:
-        futures = [self._pool.submit(fn, t) for t in tasks]
+        import collections
+        import shutil
+        import tempfile
+
+        marks = tempfile.mkdtemp(prefix="flexland-pool-")
+        queue, isolate = collections.deque(tasks), collections.deque()
         try:
-            for fut in cf.as_completed(futures):
-                yield fut.result()
+            while queue or isolate:
+                alone = bool(isolate)
+                batch = [isolate.popleft()] if alone else list(queue)
+                if not alone:
+                    queue.clear()
+                finished: set = set()
+                futures = [self._pool.submit(_marked, fn, t, marks) for t in batch]
+                try:
+                    for fut in cf.as_completed(futures):
+                        rec = fut.result()
+                        finished.add(rec["sample"])
+                        yield rec
+                except cf.process.BrokenProcessPool:
+                    self._pool.shutdown(wait=True, cancel_futures=True)
+                    self._start()
+                    left = [t for t in batch if t.sample not in finished]
+                    if alone:
+                        yield _died(left[0])
+                    else:
+                        started = {int(n) for n in os.listdir(marks) if n.isdigit()}
+                        isolate.extend(t for t in left if t.sample in started)
+                        queue.extend(t for t in left if t.sample not in started)
+                    for n in os.listdir(marks):
+                        os.remove(os.path.join(marks, n))
+                finally:
+                    for fut in futures:
+                        fut.cancel()
         finally:
-            for fut in futures:
-                fut.cancel()
+            shutil.rmtree(marks, ignore_errors=True)
+
+
+def _marked(fn, task, marks: str) -> dict:
+    """Run ``fn(task)`` with a marker file present while it runs (finds a crashing sample)."""
+    path = os.path.join(marks, str(task.sample))
+    open(path, "w").close()
+    rec = fn(task)
+    os.remove(path)
+    return rec
+
+
+def _died(task) -> dict:
+    return {"sample": task.sample, "status": "failed", "metrics": {}, "wall_time_s": float("nan"),
+            "reason": "WorkerDied: the worker process died while running this sample "
+                      "(crash, abort or out of memory)"}
 
 
 def _warm(_):
@@ -217,9 +269,15 @@ class DaskExecutor:
         if not tasks:
             return
         futures = self._client.map(fn, tasks, pure=False)
+        by_key = {f.key: t for f, t in zip(futures, tasks)}
         try:
             for fut in self._distributed.as_completed(futures):
-                yield fut.result()
+                try:
+                    yield fut.result()
+                except Exception as exc:  # e.g. KilledWorker: the sample kept killing workers
+                    rec = _died(by_key[fut.key])
+                    rec["reason"] = _one_line(exc)
+                    yield rec
         finally:
             self._client.cancel(futures)
 

@@ -1,5 +1,6 @@
 """Same seeds -> identical results on the local pool, in-process and on Dask distributed."""
 import json
+import os
 import sys
 
 import pytest
@@ -8,7 +9,7 @@ from flexland.cli import main as cli
 from flexland.study import build_spec, run_study
 from flexland.study.executors import DaskExecutor, LocalExecutor
 
-from study_helpers import STUDIES, read_rows
+from study_helpers import CASE, STUDIES, read_rows
 
 MC = str(STUDIES / "drop_rig_mc.toml")
 
@@ -67,3 +68,24 @@ def test_scheduler_without_dask_is_one_clear_line(tmp_path, capsys, monkeypatch)
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "pip install 'dask[distributed]" in err
     assert not (tmp_path / "o").exists()
+
+
+def crash_on_sample_3(task):
+    """A sample that kills its worker process (as a segfault in a simulator would)."""
+    if task.sample == 3:
+        os._exit(11)
+    from flexland.study.executors import run_sample
+
+    return run_sample(task)
+
+
+def test_a_sample_that_kills_its_worker_is_recorded_and_the_rest_run(tmp_path):
+    spec = build_spec(str(CASE), vary=["carriage.mass_kg=1100:1500:8"],
+                      sets=["simulation.end_time_s=0.05"])
+    out = run_study(spec, tmp_path, executor=LocalExecutor(2), progress=False, report=False,
+                    fn=crash_on_sample_3)
+    assert sorted(out.records) == list(range(8))
+    assert [i for i, r in out.records.items() if r["status"] == "failed"] == [3]
+    assert out.records[3]["reason"].startswith("WorkerDied")
+    rows = read_rows(tmp_path / "summary.csv")
+    assert [r["status"] for r in rows] == ["ok"] * 3 + ["failed"] + ["ok"] * 4
