@@ -44,18 +44,8 @@ import numpy as np
 
 from flexland.errors import UserInputError
 from flexland.study import design as D
-
-VARY_SYNTAX = "expected KEY=START:STOP:NUM, KEY=START:STOP (lhs/mc) or KEY=V1,V2,..."
-DIST_SYNTAX = ("expected KEY=uniform:LOW:HIGH, KEY=normal:MEAN:STD or "
-               "KEY=truncnormal:MEAN:STD:LOW:HIGH")
-
-
-@dataclass(frozen=True)
-class SurfaceSpec:
-    response: str = "peak_accel_g"
-    form: str = "nsf"
-    keys: tuple[str, ...] = ()
-
+from flexland.study.parse import (VARY_SYNTAX, SurfaceSpec, _read_study, parse_dist,
+                                  parse_metric, parse_vary)
 
 @dataclass(frozen=True)
 class StudySpec:
@@ -111,107 +101,6 @@ def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str) -> None:
             raise UserInputError(f"{where}: key '{k}' is not varied")
 
 
-# ----------------------------------------------------------------------------- parsing
-def _number(text: str, arg: str, what: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise UserInputError(f"{arg}: {what} {text!r} is not a number; {VARY_SYNTAX}") from None
-    if not math.isfinite(v):
-        raise UserInputError(f"{arg}: {what} {text!r}: expected a finite number")
-    return v
-
-
-def parse_vary(text: str) -> tuple[str, dict]:
-    """``KEY=START:STOP:NUM`` -> (key, {"start", "stop", "num"}); ``KEY=START:STOP`` ->
-    bounds only; ``KEY=V1,V2,...`` -> {"values": [...]}."""
-    arg = f"--vary {text!r}"
-    if "=" not in text:
-        raise UserInputError(f"{arg}: {VARY_SYNTAX}")
-    key, rhs = (s.strip() for s in text.split("=", 1))
-    if not key or not rhs:
-        raise UserInputError(f"{arg}: {VARY_SYNTAX}")
-    if ":" in rhs:
-        parts = rhs.split(":")
-        if len(parts) not in (2, 3):
-            raise UserInputError(f"{arg}: {VARY_SYNTAX}")
-        start, stop = _number(parts[0], arg, "START"), _number(parts[1], arg, "STOP")
-        spec = {"start": start, "stop": stop}
-        if len(parts) == 3:
-            try:
-                num = int(parts[2])
-            except ValueError:
-                raise UserInputError(f"{arg}: NUM {parts[2]!r}: expected an integer >= 1") from None
-            spec["num"] = num
-        return key, _check_range(spec, arg)
-    values = [_number(p.strip(), arg, "value") for p in rhs.split(",") if p.strip()]
-    if not values:
-        raise UserInputError(f"{arg}: {VARY_SYNTAX}")
-    return key, {"values": values}
-
-
-def _check_range(spec: dict, arg: str) -> dict:
-    if "num" in spec and spec["num"] < 1:
-        raise UserInputError(f"{arg}: NUM {spec['num']}: expected an integer >= 1")
-    if spec.get("num", 2) > 1 and not spec["stop"] > spec["start"]:
-        raise UserInputError(f"{arg}: STOP {spec['stop']:g} must be greater than START "
-                             f"{spec['start']:g}")
-    return spec
-
-
-def parse_dist(text: str) -> tuple[str, D.Distribution]:
-    arg = f"--dist {text!r}"
-    if "=" not in text:
-        raise UserInputError(f"{arg}: {DIST_SYNTAX}")
-    key, rhs = (s.strip() for s in text.split("=", 1))
-    parts = rhs.split(":")
-    if not key or len(parts) < 2:
-        raise UserInputError(f"{arg}: {DIST_SYNTAX}")
-    kind = parts[0].strip().lower()
-    if kind not in D.DISTRIBUTIONS:
-        raise UserInputError(f"{arg}: unknown distribution {kind!r}; {DIST_SYNTAX}")
-    nums = tuple(_number(p, arg, "parameter") for p in parts[1:])
-    try:
-        return key, D.Distribution(kind, nums)
-    except UserInputError as exc:
-        raise UserInputError(f"{arg}: {exc}") from None
-
-
-def _vary_from_toml(key: str, val, where: str) -> dict:
-    if isinstance(val, str):
-        return parse_vary(f"{key}={val}")[1]
-    if isinstance(val, list):
-        return {"values": [float(v) for v in val]}
-    if isinstance(val, dict):
-        if "values" in val:
-            return {"values": [float(v) for v in val["values"]]}
-        try:
-            spec = {"start": float(val["start"]), "stop": float(val["stop"])}
-        except (KeyError, TypeError, ValueError):
-            raise UserInputError(f"{where}: [vary] '{key}': expected {{start, stop[, num]}} "
-                                 "or {values = [...]}") from None
-        if "num" in val:
-            spec["num"] = int(val["num"])
-        return _check_range(spec, f"{where}: [vary] '{key}'")
-    raise UserInputError(f"{where}: [vary] '{key}' = {val!r}: {VARY_SYNTAX}")
-
-
-def _dist_from_toml(key: str, val, where: str) -> D.Distribution:
-    if isinstance(val, str):
-        return parse_dist(f"{key}={val}")[1]
-    if not isinstance(val, dict) or val.get("kind") not in D.DISTRIBUTIONS:
-        raise UserInputError(f"{where}: [dist] '{key}': expected {{kind = "
-                             f"{'|'.join(D.DISTRIBUTIONS)}, ...}}")
-    names = D.DISTRIBUTIONS[val["kind"]]
-    missing = [n for n in names if n not in val]
-    if missing:
-        raise UserInputError(f"{where}: [dist] '{key}': missing {', '.join(missing)}")
-    try:
-        return D.Distribution(val["kind"], tuple(float(val[n]) for n in names))
-    except UserInputError as exc:
-        raise UserInputError(f"{where}: [dist] '{key}': {exc}") from None
-
-
 # ----------------------------------------------------------------------------- key checks
 def field_type(case, key: str, arg: str):
     """Python type of the case field at dotted ``key``; one-line error if there is none."""
@@ -249,112 +138,7 @@ def _check_endpoints(case_raw: dict, src: str, fixed: dict, key: str, lo: float,
 
 
 # ----------------------------------------------------------------------------- build
-def parse_metric(text: str, where: str = "--metric") -> tuple[str, str]:
-    from flexland.study.executors import EXTREMA
-
-    mode, _, chan = text.partition(":")
-    if mode not in EXTREMA or not chan.strip():
-        raise UserInputError(f"{where} {text!r}: expected MODE:CHANNEL with MODE one of "
-                             f"{', '.join(EXTREMA)} (e.g. min:stability_margin)")
-    return mode, chan.strip()
-
-
-def _post_from_toml(raw: dict, where: str):
-    from flexland.study.stats import parse_limit
-
-    metrics = []
-    for mode, chans in raw.get("metrics", {}).items():
-        for c in (chans if isinstance(chans, list) else [chans]):
-            metrics.append(parse_metric(f"{mode}:{c}", f"{where}: [metrics]"))
-    limits = [parse_limit(f"{k} {v}" if isinstance(v, str) else f"{k}{v}", f"{where}: [limits]")
-              for k, v in raw.get("limits", {}).items()]
-    ref = {k: float(v) for k, v in raw.get("reference", {}).items()}
-    return metrics, limits, ref
-
-
-def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: int | None = None,
-               mc: int | None = None, seed: int | None = None, study: str | None = None,
-               model: str | None = None, sample_seed_key: str | None = None,
-               metrics=(), limits=()) -> StudySpec:
-    """Validate the arguments and build the study (nothing is run or written)."""
-    from flexland.case import parse_override, read_toml, resolve_case_path
-    from flexland.study.stats import parse_limit
-
-    tv, td, tset, tdesign, surfaces, tcase, tmodel = {}, {}, {}, {}, [], None, None
-    name, tmetrics, tlimits, reference = "study", [], [], {}
-    if study:
-        where = str(study)
-        raw = read_toml(study)
-        unknown = set(raw) - {"case", "model", "design", "set", "vary", "dist", "surface", "name",
-                              "metrics", "limits", "reference"}
-        if unknown:
-            raise UserInputError(f"{where}: unknown key '{sorted(unknown)[0]}'")
-        base = Path(study).resolve().parent
-        if "case" in raw:
-            tcase = str(base / raw["case"]) if raw["case"].endswith(".toml") else raw["case"]
-        tmodel, name = raw.get("model"), raw.get("name", Path(study).stem)
-        tdesign = dict(raw.get("design", {}))
-        tset = dict(raw.get("set", {}))
-        tv = {k: _vary_from_toml(k, v, where) for k, v in raw.get("vary", {}).items()}
-        td = {k: _dist_from_toml(k, v, where) for k, v in raw.get("dist", {}).items()}
-        tmetrics, tlimits, reference = _post_from_toml(raw, where)
-        for s in raw.get("surface", []):
-            surfaces.append(SurfaceSpec(s.get("response", "peak_accel_g"), s.get("form", "nsf"),
-                                        tuple(s.get("keys", ()))))
-    case = case or tcase
-    if not case:
-        raise UserInputError("sweep: give a CASE file or a --study file with 'case = ...'")
-    model = model or tmodel or "rigid"
-    if model not in ("rigid", "flexible"):
-        raise UserInputError(f"--model {model!r}: expected one of rigid, flexible")
-    if isinstance(case, dict):            # a case built in a Python script
-        import copy
-        import os
-
-        case_raw, src = copy.deepcopy(case), os.getcwd()
-        case_path = f"<{case_raw.get('name', 'case')}>"
-    else:
-        case_path = str(resolve_case_path(case).resolve())
-        case_raw, src = read_toml(case_path), str(Path(case_path).parent)
-    fixed = dict(tset)
-    for text in sets:
-        k, v = parse_override(text)
-        fixed[k] = v
-    from flexland.study.executors import load_sample_case
-
-    base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too
-
-    vary_specs = dict(tv)
-    for text in vary:
-        k, s = parse_vary(text)
-        vary_specs[k] = s
-    dist_specs = dict(td)
-    for text in dists:
-        k, d = parse_dist(text)
-        dist_specs[k] = d
-    both = set(vary_specs) & set(dist_specs)
-    if both:
-        raise UserInputError(f"--vary/--dist: key '{sorted(both)[0]}' given twice")
-
-    method = tdesign.get("method", "grid")
-    n = tdesign.get("samples")
-    if lhs is not None and mc is not None:
-        raise UserInputError("--lhs and --mc: choose one")
-    if lhs is not None:
-        method, n = "lhs", lhs
-    elif mc is not None:
-        method, n = "mc", mc
-    if method not in ("grid", "lhs", "mc"):
-        raise UserInputError(f"{study}: [design] method {method!r}: expected grid, lhs or mc")
-    seed = seed if seed is not None else tdesign.get("seed", 0)
-    seed_key = sample_seed_key or tdesign.get("sample_seed_key") or None
-
-    int_keys = set()
-    for k in list(vary_specs) + list(dist_specs) + ([seed_key] if seed_key else []):
-        arg = "--dist" if k in dist_specs else "--vary"
-        if field_type(base_case, k, arg) is int:
-            int_keys.add(k)
-
+def _make_design(method, n, seed, vary_specs: dict, dist_specs: dict, where) -> D.Design:
     if method == "grid":
         if dist_specs:
             raise UserInputError(f"--dist {sorted(dist_specs)[0]}: distributions need --lhs N "
@@ -367,26 +151,83 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
                 raise UserInputError(f"--vary {k}: a grid needs NUM ({VARY_SYNTAX})")
             else:
                 axes[k] = np.linspace(s["start"], s["stop"], s["num"])
-        des = D.grid(axes)
+        return D.grid(axes)
+    all_d = {}
+    for k, s in vary_specs.items():
+        if "values" in s:
+            raise UserInputError(f"--vary {k}: --{method} needs a range START:STOP, "
+                                 "not a list of values")
+        all_d[k] = D.Distribution("uniform", (s["start"], s["stop"]))
+    all_d.update(dist_specs)
+    if n is None:
+        raise UserInputError(f"{where}: [design] method {method!r} needs 'samples'")
+    return (D.latin_hypercube if method == "lhs" else D.monte_carlo)(all_d, n, seed)
+
+
+def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: int | None = None,
+               mc: int | None = None, seed: int | None = None, study: str | None = None,
+               model: str | None = None, sample_seed_key: str | None = None,
+               metrics=(), limits=()) -> StudySpec:
+    """Validate the arguments and build the study (nothing is run or written).
+
+    ``case`` is a case file, a case name, or a raw case dict (a case built in a script).
+    The CLI's lists (``vary``, ``dists``, ``sets``, ``metrics``, ``limits``) add to those of
+    the ``study`` file; ``lhs``/``mc``/``seed``/``model`` override it.
+    """
+    from flexland.case import parse_override, read_toml, resolve_case_path
+    from flexland.study.executors import load_sample_case
+    from flexland.study.stats import parse_limit
+
+    st = _read_study(study)
+    case = case or st["case"]
+    if not case:
+        raise UserInputError("sweep: give a CASE file or a --study file with 'case = ...'")
+    model = model or st["model"] or "rigid"
+    if model not in ("rigid", "flexible"):
+        raise UserInputError(f"--model {model!r}: expected one of rigid, flexible")
+    if isinstance(case, dict):            # a case built in a Python script
+        import copy
+        import os
+
+        case_raw, src = copy.deepcopy(case), os.getcwd()
+        case_path = f"<{case_raw.get('name', 'case')}>"
     else:
-        all_d = {}
-        for k, s in vary_specs.items():
-            if "values" in s:
-                raise UserInputError(f"--vary {k}: --{method} needs a range START:STOP, "
-                                     "not a list of values")
-            all_d[k] = D.Distribution("uniform", (s["start"], s["stop"]))
-        all_d.update(dist_specs)
-        if n is None:
-            raise UserInputError(f"{study}: [design] method {method!r} needs 'samples'")
-        des = (D.latin_hypercube if method == "lhs" else D.monte_carlo)(all_d, n, seed)
+        case_path = str(resolve_case_path(case).resolve())
+        case_raw, src = read_toml(case_path), str(Path(case_path).parent)
+    fixed = dict(st["set"])
+    fixed.update(parse_override(text) for text in sets)
+    base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too
+
+    vary_specs = {**st["vary"], **dict(parse_vary(text) for text in vary)}
+    dist_specs = {**st["dist"], **dict(parse_dist(text) for text in dists)}
+    both = set(vary_specs) & set(dist_specs)
+    if both:
+        raise UserInputError(f"--vary/--dist: key '{sorted(both)[0]}' given twice")
+
+    method, n = st["design"].get("method", "grid"), st["design"].get("samples")
+    if lhs is not None and mc is not None:
+        raise UserInputError("--lhs and --mc: choose one")
+    if lhs is not None:
+        method, n = "lhs", lhs
+    elif mc is not None:
+        method, n = "mc", mc
+    if method not in ("grid", "lhs", "mc"):
+        raise UserInputError(f"{study}: [design] method {method!r}: expected grid, lhs or mc")
+    seed = seed if seed is not None else st["design"].get("seed", 0)
+    seed_key = sample_seed_key or st["design"].get("sample_seed_key") or None
+
+    int_keys = set()
+    for k in list(vary_specs) + list(dist_specs) + ([seed_key] if seed_key else []):
+        if field_type(base_case, k, "--dist" if k in dist_specs else "--vary") is int:
+            int_keys.add(k)
+    des = _make_design(method, n, seed, vary_specs, dist_specs, study)
     if seed_key:
         if seed_key in des.keys:
-            raise UserInputError(f"sample_seed_key '{seed_key}' is also varied")
-        seeds = D.sample_seeds(seed, des.n_samples)
+            raise UserInputError(f"--sample-seed-key '{seed_key}' is also varied")
         des = D.Design(des.method, des.keys + (seed_key,),
-                       np.column_stack([des.values, seeds]), des.seed,
-                       {**des.description, seed_key: f"per-sample seed from study seed {seed}"})
-
+                       np.column_stack([des.values, D.sample_seeds(seed, des.n_samples)]),
+                       des.seed, {**des.description,
+                                  seed_key: f"per-sample seed from study seed {seed}"})
     for j, k in enumerate(des.keys):
         if k == seed_key:
             continue
@@ -396,9 +237,9 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
         _check_endpoints(case_raw, src, fixed, k, lo, hi, "--dist" if d else "--vary",
                          k in int_keys)
 
-    chan = tuple(dict.fromkeys(tuple(tmetrics) + tuple(parse_metric(m) for m in metrics)))
-    for s in surfaces:
+    chan = tuple(dict.fromkeys(tuple(st["metrics"]) + tuple(parse_metric(m) for m in metrics)))
+    for s in st["surfaces"]:
         check_surface(s, des.keys, chan, f"{study}: [[surface]]")
-    lims = tuple(tlimits) + tuple(parse_limit(x) for x in limits)
+    lims = tuple(st["limits"]) + tuple(parse_limit(x) for x in limits)
     return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
-                     tuple(surfaces), name, chan, lims, reference, src)
+                     tuple(st["surfaces"]), st["name"], chan, lims, st["reference"], src)

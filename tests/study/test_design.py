@@ -5,7 +5,7 @@ from scipy import stats
 
 from flexland.errors import UserInputError
 from flexland.study import design as D
-from flexland.study.spec import parse_dist, parse_vary
+from flexland.study.parse import parse_dist, parse_vary
 
 
 def test_grid_full_factorial_order_and_count():
