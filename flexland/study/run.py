@@ -53,20 +53,23 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
     executor = executor if executor is not None else make_executor(workers, scheduler)
     with executor:  # connects / starts first: a bad --scheduler writes nothing
         store = StudyStore(out_dir)
-        done = store.open(spec)
-        if retry_failed:
-            done = store.forget_failed(done)
-        n = spec.design.n_samples
-        todo = [i for i in range(n) if i not in done]
-        n_run = _run_todo(spec, executor, store, done, todo, fn, progress)
-    out = StudyOutcome(Path(out_dir), done, n_run, time.perf_counter() - t0,
-                       getattr(executor, "name", type(executor).__name__),
-                       {"summary_csv": store.dir / "summary.csv",
-                        "results_nc": store.dir / "results.nc"})
-    if report:
-        from flexland.study.report import write_report
+        try:
+            done = store.open(spec)
+            if retry_failed:
+                done = store.forget_failed(done)
+            n = spec.design.n_samples
+            todo = [i for i in range(n) if i not in done]
+            n_run = _run_todo(spec, executor, store, done, todo, fn, progress)
+            out = StudyOutcome(Path(out_dir), done, n_run, time.perf_counter() - t0,
+                               getattr(executor, "name", type(executor).__name__),
+                               {"summary_csv": store.dir / "summary.csv",
+                                "results_nc": store.dir / "results.nc"})
+            if report:
+                from flexland.study.report import write_report
 
-        out.files.update(write_report(out, spec))
+                out.files.update(write_report(out, spec))
+        finally:
+            store.release()
     return out
 
 

@@ -73,8 +73,10 @@ class StudyStore:
 
     # -------------------------------------------------------------- study identity
     def open(self, spec) -> dict[int, dict]:
-        """Create or reopen DIR for ``spec``; return the finished records found there."""
+        """Create or reopen DIR for ``spec``; return the finished records found there.
+        Holds an exclusive lock on DIR until :meth:`release` (two sweeps never share a DIR)."""
         self.dir.mkdir(parents=True, exist_ok=True)
+        self._lock()
         study_file = self.dir / STUDY
         fp = spec.fingerprint()
         if study_file.exists():
@@ -93,6 +95,24 @@ class StudyStore:
                                      "--out or remove that directory")
             _atomic_write_text(study_file, json.dumps(describe(spec), indent=1))
         return self.load_journal(spec.design.n_samples)
+
+    def _lock(self) -> None:
+        try:
+            import fcntl
+        except ImportError:  # not POSIX: no lock
+            return
+        fh = open(self.dir / ".lock", "w")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            raise UserInputError(f"{self.dir}: another sweep is running in this directory")
+        self._lock_fh = fh
+
+    def release(self) -> None:
+        if getattr(self, "_lock_fh", None) is not None:
+            self._lock_fh.close()  # the kernel drops the lock (also when a sweep is killed)
+            self._lock_fh = None
 
     def load_journal(self, n_samples: int) -> dict[int, dict]:
         path = self.dir / JOURNAL

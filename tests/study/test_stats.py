@@ -57,3 +57,19 @@ def test_journal_line_cut_by_a_kill_is_dropped_and_appends_stay_clean(tmp_path):
         st.append({"sample": 2, "status": "failed", "reason": "x"})
     assert sorted(StudyStore(tmp_path).load_journal(3)) == [0, 2]
     assert (tmp_path / JOURNAL).read_text().count("\n") == 2
+
+
+def test_two_sweeps_never_share_a_directory(tmp_path):
+    from flexland.errors import UserInputError
+    from flexland.study import build_spec
+    from flexland.study.store import StudyStore
+
+    from study_helpers import CASE
+
+    spec = build_spec(str(CASE), vary=["carriage.mass_kg=1200:1400:2"])
+    first = StudyStore(tmp_path)
+    first.open(spec)
+    with pytest.raises(UserInputError, match="another sweep is running"):
+        StudyStore(tmp_path).open(spec)
+    first.release()
+    StudyStore(tmp_path).open(spec)          # free again
