@@ -52,3 +52,20 @@ def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
     assert r2.returncode == 0, r2.stderr[-2000:]
     a, b = read_rows(killed / "summary.csv"), read_rows(ref / "summary.csv")
     assert len(a) == N and a == b and all(row["status"] == "ok" for row in a)
+
+
+def test_ctrl_c_writes_partial_results_then_resumes(tmp_path):
+    out = tmp_path / "int"
+    proc = subprocess.Popen(_cmd(out, 2), cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while _journal_lines(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "interrupted" in err
+    status = [r["status"] for r in read_rows(out / "summary.csv")]
+    assert len(status) == N and "pending" in status and status.count("ok") >= 3
+    r = subprocess.run(_cmd(out, 2), cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert [x["status"] for x in read_rows(out / "summary.csv")] == ["ok"] * N
