@@ -39,6 +39,10 @@ def _one_line(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0] if text else ''}".strip()
 
 
+def _num(v) -> float:
+    return float("nan") if v is None else float(v)
+
+
 def metrics_from_summary(summary: dict) -> dict:
     """The study metrics of one run: envelope over legs for multi-leg systems, plus any
     scalar top-level summary figure (e.g. a stability margin) other systems add."""
@@ -49,11 +53,11 @@ def metrics_from_summary(summary: dict) -> dict:
                 if (k == name or k.startswith(name + "_")) and not k.startswith(name + "_rate")]
         return max(vals) if vals else float("nan")
 
-    out = {"peak_accel_g": float(summary.get("peak_accel_g", float("nan"))),
+    out = {"peak_accel_g": _num(summary.get("peak_accel_g")),
            "peak_strut_force_n": env("strut_force"),
            "max_stroke_m": env("stroke"),
            "peak_ground_force_n": env("ground_force"),
-           "energy_error": float(summary.get("energy", {}).get("relative_error") or float("nan"))}
+           "energy_error": _num(summary.get("energy", {}).get("relative_error"))}
     skip = {"wall_time_s", "peak_accel_g"}
     for k, v in summary.items():
         if k not in skip and isinstance(v, (int, float)) and not isinstance(v, bool):
