@@ -26,5 +26,5 @@ from flexland.study.run import StudyOutcome, run_study
 from flexland.study.spec import StudySpec, SurfaceSpec, build_spec
 from flexland.study.store import read_results
 
-__all__ = ["Design", "Distribution", "grid", "latin_hypercube", "monte_carlo", "StudySpec",
-           "SurfaceSpec", "build_spec", "run_study", "StudyOutcome", "read_results"]
+__all__ = ("Design", "Distribution", "grid", "latin_hypercube", "monte_carlo", "StudySpec",
+           "SurfaceSpec", "build_spec", "run_study", "StudyOutcome", "read_results")
