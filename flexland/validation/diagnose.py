@@ -6,10 +6,11 @@
    calibrate runs (parallel over ``workers`` processes).
 3. Comparison: BIC/AIC on the calibrate residuals with an effective sample count from the
    residual autocorrelation (filtered noise is not independent sample to sample), and the
-   error on the validate runs. Ranking by validate-error reduction (calibrate when there
-   are no validate runs). A cause is named only when its BIC beats the baseline by more than
-   ``MIN_DELTA_BIC`` and it reduces the error by at least ``MIN_GAIN``; otherwise
-   ``cause: null`` (what is left is noise or a sensor artefact).
+   error on the validate runs (``score``: relative reduction of the validate error, of the
+   calibrate error when there are no validate runs). A cause is eligible when its BIC beats
+   the baseline by more than ``MIN_DELTA_BIC`` and its score is at least ``MIN_GAIN``.
+   Ranking: eligible causes first, then by dBIC. The top cause is named only when eligible;
+   otherwise ``cause: null`` (what is left is noise or a sensor artefact).
 """
 from __future__ import annotations
 
@@ -185,9 +186,12 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                  "n_evaluations": r["n_evaluations"], "wall_time_s": r["wall_time_s"]}
         entry["evidence"] = _evidence(reg[r["cause"]], entry, feats)
         ranking.append(entry)
-    ranking.sort(key=lambda e: (-e["score"], -e["delta_bic"]))
+    for e in ranking:
+        e["eligible"] = bool(e["delta_bic"] > MIN_DELTA_BIC and e["score"] >= MIN_GAIN)
+    # causes that pass both tests first, then by calibrate evidence (BIC penalises parameters)
+    ranking.sort(key=lambda e: (not e["eligible"], -e["delta_bic"]))
     top = ranking[0] if ranking else None
-    named = bool(top and top["delta_bic"] > MIN_DELTA_BIC and top["score"] >= MIN_GAIN)
+    named = bool(top and top["eligible"])
     ext = top if named else None
     doc = {
         "cause": top["cause"] if named else None,
@@ -200,7 +204,8 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         "gain": float(top["score"]) if named else 0.0,
         "decision": {"min_delta_bic": MIN_DELTA_BIC, "min_gain": MIN_GAIN,
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
-                     "criterion": "validate error" if has_val else "calibrate error",
+                     "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
+                                   + ("validate" if has_val else "calibrate") + " error"),
                      "reason": _reason(top, named)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains,

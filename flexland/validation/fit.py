@@ -30,8 +30,8 @@ class Settings:
     fixed_gains: frozenset = frozenset()
     fit_step_s: float = 1e-4  # integration/output step of fit simulations (filtered
     # channels change < 0.1 % of their range vs the 5e-5 s reference step)
-    max_nfev: int = 25
-    n_starts: int = 2
+    max_nfev: int = 20
+    n_starts: int = 2  # least-squares starts after screening (1 for one-parameter causes)
 
 
 def settings_for(campaign) -> Settings:
@@ -178,12 +178,16 @@ def fit_cause(ev: Evaluator, cause, features: dict, log=None) -> dict:
             cache[key] = ev.evaluate(cause, vals)
         return cache[key].residuals
 
-    screened = sorted(starts, key=lambda u: float(np.sum(fun(np.asarray(u, float)) ** 2)))
+    cost0 = {tuple(u): float(np.sum(fun(np.asarray(u, float)) ** 2)) for u in starts}
+    screened = sorted(cost0, key=cost0.get)
+    # further starts only where the screening found a competitive basin (<= 1.5x the best)
+    chosen = [u for u in screened[: ev.settings.n_starts if k > 1 else 1]
+              if cost0[u] <= 1.5 * cost0[screened[0]]]
     best = None
-    for u0 in screened[: ev.settings.n_starts]:
+    for u0 in chosen:
         sol = least_squares(fun, np.asarray(u0, float), bounds=(0.0, 1.0), method="trf",
                             diff_step=2e-3, x_scale=1.0, max_nfev=ev.settings.max_nfev,
-                            xtol=1e-6, ftol=1e-8)
+                            xtol=1e-3, ftol=1e-4)
         if best is None or sol.cost < best.cost:
             best = sol
     u = best.x

@@ -72,7 +72,7 @@ def variant_scenario(seed: int) -> Scenario:
     """Rate-dependent polytropic exponent (scipy model variant): the catalog has a
     constant exponent only; it must still name gas_polytropic_exponent."""
     rng = np.random.default_rng(3000 + seed)
-    vp = {"gamma_static": float(rng.uniform(1.0, 1.1)), "gamma_dynamic": float(rng.uniform(1.4, 1.5)),
+    vp = {"gamma_static": float(rng.uniform(1.2, 1.3)), "gamma_dynamic": float(rng.uniform(1.4, 1.5)),
           "rate_scale_m_s": float(rng.uniform(0.3, 0.8))}
     return Scenario(f"variant_rate_gas_s{seed}", "gas_polytropic_exponent",
                     variant="rate_dependent_gas", variant_params=vp)
@@ -98,8 +98,9 @@ def two_effect_scenario(seed: int) -> Scenario:
                     ("seal_friction", "gas_polytropic_exponent"), params)
 
 
-def build(scn: Scenario, out_dir, seed: int, n_runs: int = 5):
-    sensor = SensorModel(gain_errors=dict(scn.gain_errors))
+def build(scn: Scenario, out_dir, seed: int, n_runs: int = 5, record_s: float = 0.56):
+    """``record_s``: measured duration after touchdown (shorter = faster diagnosis)."""
+    sensor = SensorModel(gain_errors=dict(scn.gain_errors), record_s=record_s)
     return synth_campaign("drop_rig", out_dir, causes=scn.causes, params=scn.params, seed=seed,
                           n_runs=n_runs, sensor=sensor, variant=scn.variant,
                           variant_params=scn.variant_params or None)

@@ -1,0 +1,60 @@
+"""Cause catalog: stable ids, bounds, overrides that the case schema accepts and that move
+the physics in the stated direction."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flexland.api import load_case, simulate
+from flexland.validation.causes import ALL_IDS, applicable_causes, catalog
+
+
+def test_ids_and_applicability():
+    reg = catalog()
+    assert tuple(reg) == ALL_IDS
+    rig = {c.id for c in applicable_causes("drop_rig")}
+    assert rig == {"gas_polytropic_exponent", "orifice_damping", "seal_friction",
+                   "structural_flexibility", "ground_compliance"}
+    for cid in ("footpad_friction", "elastomer_hysteresis"):
+        assert not reg[cid].applicable("drop_rig") and reg[cid].not_applicable_reason
+    for c in reg.values():
+        assert c.meaning and "\n" not in c.meaning
+        for p in c.params:
+            assert p.lo < p.hi
+            assert p.value(p.unit_of(0.5 * (p.lo + p.hi))) == pytest.approx(0.5 * (p.lo + p.hi))
+
+
+@pytest.mark.parametrize("cause", [c.id for c in applicable_causes("drop_rig")])
+def test_overrides_valid_at_bounds(cause):
+    c = catalog()[cause]
+    base = load_case("drop_rig")
+    for u in (0.0, 1.0):
+        vals = {p.name: p.value(u) for p in c.params}
+        load_case("drop_rig", c.overrides(base, vals))  # raises if a key or bound is wrong
+
+
+def test_orifice_scale_scales_damping_force():
+    c = catalog()["orifice_damping"]
+    base = load_case("drop_rig")
+    ov = c.overrides(base, {"orifice_force_scale": 2.0})
+    case = load_case("drop_rig", ov)
+    from flexland.physics.oleo import orifice_damping_force_n
+
+    for v in (1.0, -0.5):
+        assert orifice_damping_force_n(v, case.buffer.params()) == pytest.approx(
+            2.0 * orifice_damping_force_n(v, base.buffer.params()))
+
+
+def test_structural_flexibility_slows_the_onset():
+    """Signature used to seed/explain: a series compliance delays the accel rise."""
+    c = catalog()["structural_flexibility"]
+    base = load_case("drop_rig", {"simulation.end_time_s": 0.05})
+    flex = load_case("drop_rig", dict(c.overrides(base, {"structure.compliance_m_n": 3e-7,
+                                                         "structure.damping_ratio": 0.05}),
+                                      **{"simulation.end_time_s": 0.05}))
+    r0, r1 = simulate(base), simulate(flex)
+
+    def t_half(r):
+        a = r["accel"]
+        return r.time_s[np.argmax(a >= 0.5 * a.max())]
+    assert t_half(r1) > t_half(r0) + 3e-3
