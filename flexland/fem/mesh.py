@@ -25,6 +25,7 @@ GMSH_TET10 = 11  # gmsh element type ids
 GMSH_TRI6 = 9
 GMSH_TO_VTK_TET10 = np.array([0, 1, 2, 3, 4, 5, 6, 7, 9, 8])
 MIN_ELEMENTS_PER_CIRCLE = 8  # curvature-based size cap: coarse sizes stay valid on tubes
+HIGH_ORDER_ELASTIC = 3  # gmsh Mesh.HighOrderOptimize: 3 = elastic (fast; 2 can abort the process)
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,8 @@ def mesh_part(part: Part, mesh_size_m: float | None = None) -> TetMesh:
         gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", MIN_ELEMENTS_PER_CIRCLE)
         gmsh.option.setNumber("Mesh.ElementOrder", 2)
         gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)  # mid-side nodes on the true surface
+        # elastic high-order curving: moves interior nodes so thin curved walls do not fold
+        gmsh.option.setNumber("Mesh.HighOrderOptimize", HIGH_ORDER_ELASTIC)
         try:
             gmsh.model.mesh.generate(3)
         except Exception as exc:  # gmsh raises a bare Exception
@@ -140,7 +143,49 @@ def _compact(tags, coords, tets_tag, tris_tag) -> TetMesh:
     tris6 = new_index[lookup[tris_tag]]
     tris6 = tris6[(tris6 >= 0).all(axis=1)]
     tris6 = _boundary_only(tris6, tets)
-    return TetMesh(nodes_m=coords[used], tets=tets, surface_triangles=split_tri6(tris6))
+    nodes = coords[used]
+    folded = count_folded(nodes, tets)
+    if folded:
+        log.info("mesh: %d of %d curved tet10 fold near a corner (det J < 0 at a check point); "
+                 "refine the mesh for solvers that reject them (CalculiX)", folded, len(tets))
+    return TetMesh(nodes_m=nodes, tets=tets, surface_triangles=split_tri6(tris6))
+
+
+# natural coordinates (r, s, t) where curved-element Jacobians are checked: corners, edge
+# midpoints, centroid and the 4-point Gauss rule (CalculiX C3D10 checks the latter)
+_CHECK_POINTS = np.array(
+    [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (0.5, 0, 0), (0.5, 0.5, 0), (0, 0.5, 0),
+     (0, 0, 0.5), (0.5, 0, 0.5), (0, 0.5, 0.5), (0.25, 0.25, 0.25), (0.1381966, 0.1381966, 0.1381966),
+     (0.5854102, 0.1381966, 0.1381966), (0.1381966, 0.5854102, 0.1381966),
+     (0.1381966, 0.1381966, 0.5854102)])
+_VTK_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
+
+
+def tet10_shape_gradients(rst) -> np.ndarray:
+    """(10, 3) derivatives of the VTK-ordered tet10 shape functions at natural point rst."""
+    r, s, t = rst
+    lam = (1 - r - s - t, r, s, t)
+    dlam = np.array([[-1, -1, -1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    d = np.zeros((10, 3))
+    for i in range(4):
+        d[i] = (4 * lam[i] - 1) * dlam[i]
+    for k, (a, b) in enumerate(_VTK_EDGES):
+        d[4 + k] = 4 * (lam[a] * dlam[b] + lam[b] * dlam[a])
+    return d
+
+
+def jacobian_ratio(nodes_m: np.ndarray, tets: np.ndarray) -> np.ndarray:
+    """min(det J) / |det J at the centroid| per element over the check points (> 0: valid)."""
+    x = nodes_m[tets]
+    dets = np.stack([np.linalg.det(np.einsum("eni,nj->eij", x, tet10_shape_gradients(p)))
+                     for p in _CHECK_POINTS])
+    centre = dets[10]
+    return (dets * np.sign(centre)).min(axis=0) / np.abs(centre)
+
+
+def count_folded(nodes_m: np.ndarray, tets: np.ndarray) -> int:
+    """Number of curved tet10 whose Jacobian changes sign at a check point (folded)."""
+    return int((jacobian_ratio(nodes_m, tets) <= 0.0).sum())
 
 
 def _boundary_only(tris6: np.ndarray, tets: np.ndarray) -> np.ndarray:
