@@ -257,6 +257,7 @@ CHANNEL_UNITS = {
     "vehicle_vertical_velocity": "m/s",
     "vehicle_horizontal_displacement": "m",  # |CG horizontal displacement|
     "vehicle_tilt": "rad",  # angle of the rocket axis from the vertical
+    "stability_margin": "m",  # Sec. 4.3: body CG projection to the nearest pad-to-pad line
     "energy_kinetic": "J",
     "energy_potential": "J",  # gravity + gas + end stops + ground elastic
     "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction

@@ -153,3 +153,13 @@ def test_cases_smoke_run_through_api(repo, tmp_path, name):
         assert key in saved["peaks"]
     assert saved["energy"]["relative_error"] < 0.02
     assert summary["peak_accel_g"] > 0.3
+
+
+def test_stability_margin_channel(all_legs_run, one_two_one_run):
+    case, r = all_legs_run
+    from flexland.systems.rlv_lander import leg_plane_geometry
+
+    d0 = leg_plane_geometry(case)["footprint_radius_m"] / np.sqrt(2)
+    assert r["stability_margin"][0] == pytest.approx(d0, rel=1e-3)
+    _, r121 = one_two_one_run
+    assert 0 < np.min(r121["stability_margin"]) < np.min(r["stability_margin"])  # Fig. 16 ordering

@@ -5,6 +5,7 @@ import numpy as np
 
 from flexland.engine.exudyn import runner
 from flexland.physics import contact, friction, oleo
+from flexland.physics.stability import stability_margin_m
 from flexland.systems import rlv_lander as sysdef
 
 
@@ -21,9 +22,11 @@ def leg_states(mbs, sens, i: int, extended_length_m: float) -> dict:
     _, cd = runner.sensor_values(mbs, sens[(key, "cdisp")])
     _, cv = runner.sensor_values(mbs, sens[(key, "cvel")])
     length = dist[:, 0]
+    # contact displacement = sole - ground point (sole x, y at touchdown, z = 0)
     length_t = np.einsum("ij,ij->i", d, vrel) / length
     return {"t": t, "stroke": extended_length_m - length, "stroke_rate": -length_t,
-            "gap": cd[:, 2], "gap_rate": cv[:, 2], "slide_velocity": cv[:, :2]}
+            "gap": cd[:, 2], "gap_rate": cv[:, 2], "slide_velocity": cv[:, :2],
+            "slide_displacement": cd[:, :2]}
 
 
 def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
@@ -33,8 +36,10 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     power = 0.0
     potential = 0.0
     t = None
+    pads_xy = []
     for i, leg in enumerate(handles["legs"]):
         st = leg_states(mbs, sens, i, leg["layout"]["extended_length_m"])
+        pads_xy.append(leg["layout"]["sole"][:2] + st["slide_displacement"])
         t = st["t"]
         s, sd = st["stroke"], st["stroke_rate"]
         runner.check_finite(f"stroke_{i + 1}", t, s, case.buffer.air_height_m,
@@ -79,6 +84,9 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     chans["vehicle_horizontal_displacement"] = np.linalg.norm(
         rocket_pos[:, :2] - rocket_pos[0, :2], axis=1)
     chans["vehicle_tilt"] = np.arccos(np.clip(rmat[:, 8], -1.0, 1.0))
+    pads = np.stack(pads_xy, axis=1)  # (k, 4, 2), legs in order around the footprint
+    chans["stability_margin"] = np.array([stability_margin_m(cg, pp)[-1]
+                                          for cg, pp in zip(rocket_pos[:, :2], pads)])
     if energy_tracked:
         dissipated = _cumtrapz(power, t)
         total = kinetic + potential + dissipated
