@@ -27,6 +27,7 @@ import numpy as np
 from flexland.case import quantity, section
 from flexland.physics import oleo
 from flexland.physics.friction import FrictionParams
+from flexland.systems.common import Limits, Reference
 from flexland.systems.drop_rig import Buffer, Ground, Simulation
 
 N_LEGS = 4
@@ -133,6 +134,10 @@ class LanderCase:
     friction: Friction = None  # type: ignore[assignment]
     touchdown: Touchdown = section(Touchdown)
     simulation: Simulation = section(Simulation)
+    reference: Reference | None = None
+    limits: Limits = field(default_factory=lambda: Limits(peak_accel_g=4.0,
+                                                          peak_strut_force_n=1.8e5,
+                                                          max_stroke_m=0.185))
     name: str = quantity("rlv_lander")
     description: str = quantity("")
     source_dir: str = quantity("", doc="set by the loader: directory of the case file")
