@@ -97,7 +97,9 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
                      for p in parameters])]
     x0s += [rng.uniform(0.15, 0.85, len(parameters)) for _ in range(max(starts - 1, 0))]
     best = None
-    budget = max(max_simulations // max(len(x0s), 1), 4 * len(parameters) + 2)
+    # least_squares' max_nfev excludes the finite-difference Jacobian's n extra runs
+    per_start = max(max_simulations // max(len(x0s), 1), len(parameters) + 1)
+    budget = max(per_start // (len(parameters) + 1), 1)
     for x0 in x0s:
         sol = least_squares(fun, x0, bounds=(0.0, 1.0), diff_step=0.02, x_scale=1.0,
                             max_nfev=budget, xtol=1e-4, ftol=1e-6)
@@ -120,3 +122,43 @@ def predict(case_source, params: dict, model: str = "rigid", overrides: dict | N
     case = load_case(case_source, {**(overrides or {}), **params})
     result = simulate(case, model=model)
     return model_metrics(result), result
+
+
+def reference_of(case_source) -> dict:
+    """The case's ``[reference]`` table as {metric: value} (raises if it has none)."""
+    case = load_case(case_source)
+    ref = getattr(case, "reference", None)
+    if ref is None:
+        raise UserInputError(f"{case_source}: no [reference] table to calibrate against")
+    return {k: getattr(ref, k) for k in METRICS if getattr(ref, k) is not None}
+
+
+def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[Parameter],
+                          model: str = "rigid", overrides: dict | None = None,
+                          max_simulations: int = 40, starts: int = 1,
+                          progress: bool = True) -> dict:
+    """Fit ``parameters`` on one case's reference peaks, then run the other cases with the
+    fitted values (no refit) and report their errors against their own references."""
+    ref = reference_of(calibration_case)
+    cal = calibrate(calibration_case, parameters, ref, model=model, overrides=overrides,
+                    starts=starts, max_simulations=max_simulations, progress=progress)
+    doc = {"model": model, "calibration_case": str(calibration_case),
+           "parameters": [{"key": p.key, "lower": p.lower, "upper": p.upper,
+                           "meaning": p.meaning, "fitted": cal.params[p.key]} for p in parameters],
+           "calibration": {"reference": ref, "nominal_relative_error": cal.nominal_residuals,
+                           "nominal": {k: ref[k] * (1 + cal.nominal_residuals[k]) for k in ref},
+                           "fitted": {k: ref[k] * (1 + cal.residuals[k]) for k in ref},
+                           "fitted_relative_error": cal.residuals,
+                           "n_simulations": cal.n_simulations},
+           "predictions": {}}
+    for src in prediction_cases:
+        pref = reference_of(src)
+        nominal = model_metrics(simulate(load_case(src, overrides or {}), model=model))
+        fitted, _ = predict(src, cal.params, model=model, overrides=overrides)
+        doc["predictions"][str(src)] = {
+            "reference": pref,
+            "nominal": {k: nominal[k] for k in METRICS},
+            "predicted": {k: fitted[k] for k in METRICS},
+            "nominal_relative_error": _residuals(nominal, pref, pref),
+            "predicted_relative_error": _residuals(fitted, pref, pref)}
+    return doc

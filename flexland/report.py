@@ -134,3 +134,38 @@ def write_report(out_dir: str | Path, doc: dict, results: dict, *, title: str,
     path = out / "report.md"
     path.write_text("\n".join(lines))
     return path
+
+
+def write_calibration_report(out_dir: str | Path, doc: dict) -> Path:
+    """report.md + calibration.json for a calibrate-on-one / predict-the-others study."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "calibration.json", doc)
+    cal = doc["calibration"]
+    lines = [f"# Calibrated on {Path(doc['calibration_case']).stem}, predicted the others "
+             f"({doc['model']} model)", "", "## Fitted parameters", "",
+             "| key | fitted | bounds | meaning |", "|---|---|---|---|"]
+    for p in doc["parameters"]:
+        lines.append(f"| `{p['key']}` | {p['fitted']:.4g} | {p['lower']:.3g} – {p['upper']:.3g} "
+                     f"| {p['meaning']} |")
+    lines += ["", f"Calibration used {cal['n_simulations']} simulations.", "",
+              "## Errors against the test (reference) values", "",
+              "| case | quantity | test | nominal model (error) | calibrated model (error) |",
+              "|---|---|---|---|---|"]
+    rows = [(Path(doc["calibration_case"]).stem + " (calibration)", cal["reference"],
+             cal["nominal"], cal["nominal_relative_error"], cal["fitted"],
+             cal["fitted_relative_error"])]
+    for src, p in doc["predictions"].items():
+        rows.append((Path(src).stem + " (prediction)", p["reference"], p["nominal"],
+                     p["nominal_relative_error"], p["predicted"], p["predicted_relative_error"]))
+    for name, ref, nom, nerr, fit, ferr in rows:
+        for key, (_, scale, unit, label) in METRICS.items():
+            if key not in ref:
+                continue
+            n = f"{nom[key] * (1 if key == 'peak_accel_g' else scale):.3g} " if nom else ""
+            f = f"{fit[key] * (1 if key == 'peak_accel_g' else scale):.3g} " if fit else ""
+            lines.append(f"| {name} | {label} [{unit}] | {_fmt(key, ref[key])} | "
+                         f"{n}({nerr[key] * 100:+.1f} %) | {f}({ferr[key] * 100:+.1f} %) |")
+    path = out / "report.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
