@@ -77,7 +77,7 @@ def _timing(workers: int = 2) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         d = S.build(scn, Path(tmp) / "timing", 7, 5)
         t0 = time.perf_counter()
-        diagnose(d, Path(tmp) / "out", workers=workers, quiet=True, iso=False)
+        diagnose(d, Path(tmp) / "out", workers=workers, quiet=True, iso=True)
         return time.perf_counter() - t0
 
 
@@ -99,7 +99,7 @@ def run(smoke: bool) -> list[dict]:
         return figs
     wall = _timing()
     figs.append(fig("diagnose_5run_5cause_wall_s", wall, "s",
-                    "wall time of `diagnose` (incl. report, no ISO) on a 5-run drop-rig campaign "
+                    "wall time of `diagnose` as the CLI runs it (fits, report, figures, ISO 18571 ratings) on a 5-run drop-rig campaign "
                     "(3 calibrate, 2 validate) with 5 candidate causes, 2 workers", 300.0,
                     kind="speed"))
     rows = study(seeds=(0, 1, 2))

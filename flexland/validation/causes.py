@@ -13,6 +13,7 @@ from typing import Callable
 
 import numpy as np
 
+BUFFER_SYSTEMS = ("drop_rig", "rlv_lander")  # systems with the oleo buffer and eq-6 ground keys
 ALL_IDS = ("gas_polytropic_exponent", "orifice_damping", "seal_friction", "structural_flexibility",
            "ground_compliance", "footpad_friction", "elastomer_hysteresis")
 
@@ -81,6 +82,13 @@ def _orifice(case, values: dict) -> dict:
             "buffer.orifice_area_extension_m2": b.orifice_area_extension_m2 / math.sqrt(s)}
 
 
+def _footpad_friction(case, values: dict) -> dict:
+    s = values["friction_coefficient_scale"]  # both coefficients, so dynamic <= static holds
+    f = case.friction
+    return {"friction.static_coefficient": min(f.static_coefficient * s, 2.0),
+            "friction.dynamic_coefficient": min(f.dynamic_coefficient * s, 2.0)}
+
+
 def _structure(case, values: dict) -> dict:
     return {"structure.compliance_m_n": values["structure.compliance_m_n"],
             "structure.damping_ratio": values["structure.damping_ratio"]}
@@ -117,7 +125,7 @@ def _explain_ground(features: dict) -> str:
 
 def _explain_stroke(features: dict) -> str:
     s = features.get("stroke_peak_ratio")
-    return f"measured max stroke {s:.3g}x the model's (gain-corrected)" if s else ""
+    return f"measured max stroke {s:.3g}x the model's (raw gauge)" if s else ""
 
 
 def _explain_rebound(features: dict) -> str:
@@ -132,32 +140,36 @@ def catalog() -> dict:
         Cause("gas_polytropic_exponent",
               "gas compression is more (or less) adiabatic than modelled: air spring stiffens "
               "faster with stroke",
-              (Param("buffer.polytropic_exponent", 1.0, 1.6),), _direct,
+              (Param("buffer.polytropic_exponent", 1.0, 1.6),), _direct, systems=BUFFER_SYSTEMS,
               explain=_explain_stroke),
         Cause("orifice_damping",
               "orifice flow resistance (discharge coefficient or effective area) differs: "
               "velocity-squared damping force scaled by a factor",
-              (Param("orifice_force_scale", 0.3, 3.0, log=True),), _orifice,
+              (Param("orifice_force_scale", 0.3, 3.0, log=True),), _orifice, systems=BUFFER_SYSTEMS,
               explain=_explain_stroke),
         Cause("seal_friction",
               "seal/bearing friction force in the strut is larger than modelled (Coulomb-like)",
               (Param("buffer.seal_friction_n", 0.0, 8000.0, unit="N"),), _direct,
-              seeds=_seed_friction, explain=_explain_rebound),
+              systems=BUFFER_SYSTEMS, seeds=_seed_friction, explain=_explain_rebound),
         Cause("structural_flexibility",
               "the structure between mass and buffer is not rigid: series compliance with "
               "modal mass and structural damping",
               (Param("structure.compliance_m_n", 1e-8, 3e-6, log=True, unit="m/N"),
                Param("structure.damping_ratio", 0.005, 0.5, log=True)), _structure,
-              seeds=_seed_structure, explain=_explain_structure),
+              seeds=_seed_structure, explain=_explain_structure,
+              not_applicable_reason="rlv_lander: flexibility is the --model flexible switch, "
+                                    "not yet a case-key extension"),
         Cause("ground_compliance",
               "the ground (floor, soil, load cell mount) is softer than modelled: contact "
               "stiffness, exponent and damping",
               (Param("ground.stiffness_n_m_r", 1e6, 1e10, log=True, unit="N/m^r"),
                Param("ground.exponent", 1.0, 2.5),
                Param("ground.max_damping_n_s_m", 1e3, 2e6, log=True, unit="N s/m")),
-              _direct, explain=_explain_ground),
+              _direct, systems=BUFFER_SYSTEMS, explain=_explain_ground),
         Cause("footpad_friction",
-              "footpad-ground friction (lateral sliding of the footpad)",
+              "footpad-ground friction differs (surface, contamination): both friction "
+              "coefficients scaled by a factor",
+              (Param("friction_coefficient_scale", 0.2, 3.0, log=True),), _footpad_friction,
               systems=("rlv_lander",),
               not_applicable_reason="the drop rig moves vertically only: no footpad sliding"),
         Cause("elastomer_hysteresis",

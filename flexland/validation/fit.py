@@ -22,6 +22,15 @@ from flexland.validation.campaign import parse_peak_key
 PEAK_REF = align.NOISE_REF  # peak residuals are scaled to look like time samples
 
 
+def gravity_m_s2(case) -> float:
+    """Gravity of a case, wherever its system keeps it (drop rig: drop.gravity_m_s2)."""
+    for sec in ("drop", "touchdown", "environment"):
+        g = getattr(getattr(case, sec, None), "gravity_m_s2", None)
+        if g is not None:
+            return float(g)
+    return 9.81
+
+
 @dataclass
 class Settings:
     lowpass_hz: float = align.DEFAULT_LOWPASS_HZ
@@ -100,7 +109,7 @@ class Evaluator:
     def _traces(self, run, overrides: dict, channels) -> dict:
         case, res = self._result(run, overrides)
         return align.model_traces(res, channels, self.settings.lowpass_hz, self.campaign.sensors,
-                                  case.drop.gravity_m_s2)
+                                  gravity_m_s2(case))
 
     def _peaks(self, run, overrides: dict) -> dict:
         _, res = self._result(run, dict(overrides, **{"simulation.end_time_s": 0.6}))
