@@ -90,3 +90,13 @@ def test_iso18571_rates_identical_higher_than_shifted():
     off = iso18571(t, 1.3 * np.sin(2 * np.pi * 10 * (t - 0.01)) * np.exp(-10 * t), d)
     assert same == pytest.approx(1.0, abs=1e-6)
     assert off < 0.9
+
+
+def test_stated_sensor_lowpass_is_applied_to_the_model(nominal):
+    plain = align.model_traces(nominal, ["accel"], 150.0, {}, 9.81)["accel"]
+    sensed = align.model_traces(nominal, ["accel"], 150.0, {"accel": {"lowpass_hz": 100.0}},
+                                9.81)["accel"]
+    t = np.linspace(0, 0.05, 501)
+    # a causal 100 Hz sensor filter delays the onset (about 2 ms for order 2)
+    t_on = [align.onset_time(t, tr.at(t), 0.5) for tr in (plain, sensed)]
+    assert 1e-3 < t_on[1] - t_on[0] < 4e-3
