@@ -53,7 +53,7 @@ def mesh_part(part: Part, mesh_size_m: float | None = None) -> TetMesh:
     import gmsh
 
     size = float(mesh_size_m if mesh_size_m is not None else part.mesh_size_m)
-    gmsh.initialize(["-noenv"] if _supports_noenv() else [])
+    gmsh.initialize()
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.NumThreads", 1)
@@ -78,10 +78,6 @@ def mesh_part(part: Part, mesh_size_m: float | None = None) -> TetMesh:
     finally:
         gmsh.finalize()
     return _compact(tags, coords, gmsh_to_vtk_tet10(tets), tris)
-
-
-def _supports_noenv() -> bool:
-    return False
 
 
 def _build_geometry(gmsh, part: Part) -> None:

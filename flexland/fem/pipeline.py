@@ -10,7 +10,7 @@ from flexland.fem.assembly import assemble, mass_properties
 from flexland.fem.craig_bampton import (craig_bampton, free_free_eigen,
                                         reduced_free_free_eigenvalues, to_hz)
 from flexland.fem.linsolve import resolve_method
-from flexland.fem.mesh import TetMesh, interface_node_sets, mesh_part
+from flexland.fem.mesh import interface_node_sets, mesh_part
 from flexland.fem.part import Part
 from flexland.fem.reduced_body import Interface, ReducedBody
 
@@ -70,7 +70,3 @@ def _free_free(fe, cb, n_ff: int, solver: str) -> tuple[np.ndarray, np.ndarray, 
 def _shift_from_diagonals(fe) -> float:
     ratio = fe.stiffness.diagonal() / fe.mass.diagonal()
     return float(1e-8 * np.median(ratio))
-
-
-def mesh_only(part: Part) -> TetMesh:
-    return mesh_part(part)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 
 from flexland.fem.craig_bampton import interface_dofs, rbe2_boundary_map
@@ -79,8 +80,10 @@ def newmark(mass, stiffness, load, dt: float, n_steps: int, outputs: np.ndarray,
     if sp.issparse(eff):
         solve = factorize(sp.csr_matrix(eff), solver)
     else:
-        lu = __import__("scipy.linalg", fromlist=["cho_factor"]).cho_factor(eff)
-        solve = lambda b: __import__("scipy.linalg", fromlist=["cho_solve"]).cho_solve(lu, b)  # noqa: E731
+        factor = sla.cho_factor(eff)
+
+        def solve(b):
+            return sla.cho_solve(factor, b)
     u, v = np.zeros(n), np.zeros(n)
     acc = np.zeros(n)  # zero initial load assumed
     out = np.zeros((n_steps + 1, outputs.shape[0]))

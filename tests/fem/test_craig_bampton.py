@@ -60,3 +60,15 @@ def test_cb_transient_matches_full_model(coarse_tube_model):
     assert peak12.max() < 0.02  # tip and mid-span peaks within 2 % at 12 modes
     rms = [e[1][1] for e in errors]  # mid-span history error falls as modes are added
     assert rms[0] > rms[1] > rms[2]
+
+
+def test_solvers_agree_on_spd_matrix():
+    from flexland.fem.linsolve import factorize, pardiso_available
+    rng = np.random.default_rng(0)
+    a = sp.random(300, 300, density=0.02, random_state=1)
+    a = (a @ a.T + 300 * sp.eye(300)).tocsr()
+    b = rng.standard_normal((300, 3))
+    x_lu = factorize(a, "superlu")(b)
+    np.testing.assert_allclose(a @ x_lu, b, atol=1e-10)
+    if pardiso_available():
+        np.testing.assert_allclose(factorize(a, "pardiso")(b), x_lu, atol=1e-10)
