@@ -15,7 +15,7 @@ from flexland.fem.part import Part
 from flexland.fem.reduced_body import Interface, ReducedBody
 
 log = logging.getLogger(__name__)
-CODE_VERSION = "flexland.fem/2"  # bump when results of the chain change
+CODE_VERSION = "flexland.fem/3"  # bump when results of the chain change
 
 
 def compute_reduced_body(part: Part, n_modes: int, n_free_free: int | None = None,
