@@ -7,8 +7,9 @@ To add a cause: write one ``Cause(...)`` entry in :func:`catalog` (the single re
 """
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -49,9 +50,20 @@ class Cause:
     seeds: Callable | None = None  # (features, case) -> list of {param: value} starts
     explain: Callable | None = None  # (features) -> one-line evidence from signatures
     not_applicable_reason: str = ""
+    model: str = "rigid"  # the model simulate() builds for this cause
+    model_systems: tuple = ()  # systems where the cause is the model switch to "flexible"
 
     def applicable(self, system: str) -> bool:
-        return system in self.systems and self.to_overrides is not None
+        return (system in self.systems and self.to_overrides is not None) or \
+            system in self.model_systems
+
+    def for_system(self, system: str) -> "Cause":
+        """The cause as it applies to ``system``: on a ``model_systems`` system it is the
+        rigid -> flexible model switch with nothing to fit."""
+        if system in self.model_systems:
+            return dataclasses.replace(self, params=(), to_overrides=_no_overrides,
+                                       model="flexible", seeds=None)
+        return self
 
     def overrides(self, case, values: dict) -> dict:
         return self.to_overrides(case, values)
@@ -71,6 +83,10 @@ class Cause:
 
 
 # --- overrides ---------------------------------------------------------------------------
+def _no_overrides(case, values: dict) -> dict:
+    return {}
+
+
 def _direct(case, values: dict) -> dict:
     return dict(values)
 
@@ -157,8 +173,7 @@ def catalog() -> dict:
               (Param("structure.compliance_m_n", 1e-8, 3e-6, log=True, unit="m/N"),
                Param("structure.damping_ratio", 0.005, 0.5, log=True)), _structure,
               seeds=_seed_structure, explain=_explain_structure,
-              not_applicable_reason="rlv_lander: flexibility is the --model flexible switch, "
-                                    "not yet a case-key extension"),
+              model_systems=("rlv_lander",)),  # the lander: rigid -> flexible (FFRF) legs
         Cause("ground_compliance",
               "the ground (floor, soil, load cell mount) is softer than modelled: contact "
               "stiffness, exponent and damping",
@@ -183,4 +198,9 @@ def catalog() -> dict:
 
 
 def applicable_causes(system: str, only=None) -> list:
-    return [c for c in catalog().values() if c.applicable(system) and (not only or c.id in only)]
+    return [c.for_system(system) for c in catalog().values()
+            if c.applicable(system) and (not only or c.id in only)]
+
+
+def cause_for(cause_id: str, system: str) -> Cause:
+    return catalog()[cause_id].for_system(system)

@@ -27,7 +27,7 @@ import numpy as np
 from flexland.results import write_json
 from flexland.validation import fit
 from flexland.validation.campaign import load_campaign
-from flexland.validation.causes import applicable_causes, catalog
+from flexland.validation.causes import applicable_causes, catalog, cause_for
 
 MIN_DELTA_BIC = 10.0  # "very strong" evidence on the Kass-Raftery scale
 MIN_GAIN = 0.2  # relative error reduction required to name a cause
@@ -99,10 +99,10 @@ def _dominant_frequency(t, r, fmax_hz: float) -> float | None:
     return float(f[band][int(np.argmax(spec[band]))])
 
 
-def _fit_task(campaign, settings, cause_id: str, features: dict) -> dict:
+def _fit_task(campaign, settings, cause_id: str, system: str, features: dict) -> dict:
     """Worker entry point: fit one cause (runs in a separate process)."""
     ev = fit.Evaluator(campaign, settings)
-    out = fit.fit_cause(ev, catalog()[cause_id], features)
+    out = fit.fit_cause(ev, cause_for(cause_id, system), features)
     out["n_sims"] = ev.n_sims
     out["sim_time_s"] = ev.sim_time_s
     for key in ("calibrate", "validate"):  # traces are large; the parent re-evaluates
@@ -149,7 +149,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         with ProcessPoolExecutor(max_workers=min(workers, len(cands)), mp_context=ctx) as pool:
             # most parameters first: the longest fits start first on the 2 cores
             order = sorted(cands, key=lambda c: -len(c.params))
-            futs = {pool.submit(_fit_task, camp, settings, c.id, feats): c.id for c in order}
+            futs = {pool.submit(_fit_task, camp, settings, c.id, system, feats): c.id for c in order}
             for fut in futs:
                 results.append(fut.result())
                 r = results[-1]
@@ -184,7 +184,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                  "bic": float(bic), "aic": float(aic), "at_bound": r["at_bound"],
                  "offsets_s": r["calibrate"].offsets_s, "gains": r["calibrate"].gains,
                  "n_evaluations": r["n_evaluations"], "wall_time_s": r["wall_time_s"]}
-        entry["evidence"] = _evidence(reg[r["cause"]], entry, feats)
+        entry["evidence"] = _evidence(cause_for(r["cause"], system), entry, feats)
         ranking.append(entry)
     for e in ranking:
         e["eligible"] = bool(e["delta_bic"] > MIN_DELTA_BIC and e["score"] >= MIN_GAIN)

@@ -98,21 +98,21 @@ class Evaluator:
         ov.update(overrides)
         return self.campaign.case_for(run, ov)
 
-    def _result(self, run, overrides: dict):
+    def _result(self, run, overrides: dict, model: str = "rigid"):
         case = self._case(run, overrides)
         t0 = time.perf_counter()
-        res = simulate(case)
+        res = simulate(case, model=model)
         self.sim_time_s += time.perf_counter() - t0
         self.n_sims += 1
         return case, res
 
-    def _traces(self, run, overrides: dict, channels) -> dict:
-        case, res = self._result(run, overrides)
+    def _traces(self, run, overrides: dict, channels, model: str = "rigid") -> dict:
+        case, res = self._result(run, overrides, model)
         return align.model_traces(res, channels, self.settings.lowpass_hz, self.campaign.sensors,
                                   gravity_m_s2(case))
 
-    def _peaks(self, run, overrides: dict) -> dict:
-        _, res = self._result(run, dict(overrides, **{"simulation.end_time_s": 0.6}))
+    def _peaks(self, run, overrides: dict, model: str = "rigid") -> dict:
+        _, res = self._result(run, dict(overrides, **{"simulation.end_time_s": 0.6}), model)
         out = {}
         for key in run.peaks:
             ch, _, unit = parse_peak_key(key)
@@ -127,16 +127,17 @@ class Evaluator:
         runs = self.campaign.by_role(role)
         series = [r for r in runs if not r.is_peaks]
         traces, rds = [], []
+        model = cause.model if cause else "rigid"
         try:
             for run in series:
                 ov = cause.overrides(self.campaign.case_for(run), values) if cause else {}
-                traces.append(self._traces(run, ov, list(self.prepared[run.name].y)))
+                traces.append(self._traces(run, ov, list(self.prepared[run.name].y), model))
                 rds.append(self.prepared[run.name])
             peaks = {}
             for run in runs:
                 if run.is_peaks:
                     ov = cause.overrides(self.campaign.case_for(run), values) if cause else {}
-                    peaks[run.name] = self._peaks(run, ov)
+                    peaks[run.name] = self._peaks(run, ov, model)
         except (SimulationDiverged, UserInputError, FloatingPointError, RuntimeError):
             return self._failed(runs)
         parts, offsets, errors = [], {}, {}
@@ -176,7 +177,7 @@ def fit_cause(ev: Evaluator, cause, features: dict, log=None) -> dict:
     """Bounded multi-start least squares of ``cause`` on the calibrate runs."""
     case0 = ev.campaign.case_for(ev.campaign.by_role("calibrate")[0])
     k = len(cause.params)
-    starts = cause.starts(features, case0, n_grid=3 if k <= 2 else 2)
+    starts = cause.starts(features, case0, n_grid=3 if k <= 2 else 2) if k else [[]]
     t0 = time.perf_counter()
     cache: dict = {}
 
@@ -187,19 +188,23 @@ def fit_cause(ev: Evaluator, cause, features: dict, log=None) -> dict:
             cache[key] = ev.evaluate(cause, vals)
         return cache[key].residuals
 
-    cost0 = {tuple(u): float(np.sum(fun(np.asarray(u, float)) ** 2)) for u in starts}
-    screened = sorted(cost0, key=cost0.get)
-    # further starts only where the screening found a competitive basin (<= 1.5x the best)
-    chosen = [u for u in screened[: ev.settings.n_starts if k > 1 else 1]
-              if cost0[u] <= 1.5 * cost0[screened[0]]]
-    best = None
-    for u0 in chosen:
-        sol = least_squares(fun, np.asarray(u0, float), bounds=(0.0, 1.0), method="trf",
-                            diff_step=2e-3, x_scale=1.0, max_nfev=ev.settings.max_nfev,
-                            xtol=1e-3, ftol=1e-4)
-        if best is None or sol.cost < best.cost:
-            best = sol
-    u = best.x
+    if k == 0:  # a model switch: nothing to fit
+        best_x = np.zeros(0)
+    else:
+        cost0 = {tuple(u): float(np.sum(fun(np.asarray(u, float)) ** 2)) for u in starts}
+        screened = sorted(cost0, key=cost0.get)
+        # further starts only where the screening found a competitive basin (<= 1.5x the best)
+        chosen = [u for u in screened[: ev.settings.n_starts if k > 1 else 1]
+                  if cost0[u] <= 1.5 * cost0[screened[0]]]
+        best = None
+        for u0 in chosen:
+            sol = least_squares(fun, np.asarray(u0, float), bounds=(0.0, 1.0), method="trf",
+                                diff_step=2e-3, x_scale=1.0, max_nfev=ev.settings.max_nfev,
+                                xtol=1e-3, ftol=1e-4)
+            if best is None or sol.cost < best.cost:
+                best = sol
+        best_x = best.x
+    u = best_x
     values = {p.name: p.value(x) for p, x in zip(cause.params, u)}
     cal = ev.evaluate(cause, values, "calibrate", keep_traces=True)
     out = {"cause": cause.id, "params": values, "unit_params": [float(x) for x in u],

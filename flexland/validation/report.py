@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.validation.causes import catalog
+from flexland.validation.causes import cause_for
 from flexland.validation.metrics import channel_metrics
 
 UNITS = {"accel": ("g", 1 / 9.80665), "strut_force": ("kN", 1e-3), "stroke": ("mm", 1e3),
@@ -90,16 +90,17 @@ def _metrics(ev, e, iso: bool) -> dict:
 
 def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = True) -> dict:
     """Write figures and report.md; return the per-run, per-channel metrics."""
-    reg = catalog()
+    system = camp.case_for(camp.runs[0]).system
     top = doc["ranking"][0] if doc["ranking"] else None
     ext_id = doc["cause"] or (top["cause"] if top else None)
     ext_label = (f"extended: {ext_id}" if doc["cause"] else f"best (not named): {ext_id}")
     ext_cal = ext_val = None
     if ext_id:
         params = next(e["params"] for e in doc["ranking"] if e["cause"] == ext_id)
-        ext_cal = ev.evaluate(reg[ext_id], params, "calibrate", keep_traces=True)
+        cause = cause_for(ext_id, system)
+        ext_cal = ev.evaluate(cause, params, "calibrate", keep_traces=True)
         if base_val is not None:
-            ext_val = ev.evaluate(reg[ext_id], params, "validate", gains=ext_cal.gains,
+            ext_val = ev.evaluate(cause, params, "validate", gains=ext_cal.gains,
                                   keep_traces=True)
     metrics = {"baseline": _metrics(ev, base, iso)}
     if base_val is not None:

@@ -58,3 +58,17 @@ def test_structural_flexibility_slows_the_onset():
         a = r["accel"]
         return r.time_s[np.argmax(a >= 0.5 * a.max())]
     assert t_half(r1) > t_half(r0) + 3e-3
+
+
+def test_lander_gets_flexible_model_switch_and_footpad_friction():
+    from flexland.validation.causes import cause_for
+
+    lander = {c.id: c for c in applicable_causes("rlv_lander")}
+    assert "footpad_friction" in lander and "elastomer_hysteresis" not in lander
+    flex = cause_for("structural_flexibility", "rlv_lander")
+    assert flex.model == "flexible" and flex.params == () and flex.overrides(None, {}) == {}
+    assert cause_for("structural_flexibility", "drop_rig").model == "rigid"
+    case = load_case("rlv_all_legs")
+    ov = lander["footpad_friction"].overrides(case, {"friction_coefficient_scale": 1.5})
+    scaled = load_case("rlv_all_legs", ov).friction
+    assert scaled.dynamic_coefficient == pytest.approx(1.5 * case.friction.dynamic_coefficient)
