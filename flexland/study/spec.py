@@ -114,12 +114,30 @@ def field_type(case, key: str, arg: str):
             close = difflib.get_close_matches(part, names, n=1, cutoff=0.5)
             hint = f" (did you mean '{'.'.join(parts[:depth] + [close[0]])}'?)" if close else ""
             raise UserInputError(f"{arg}: unknown case key '{key}'{hint}")
-        node = getattr(node, part)
+        parent, node = node, getattr(node, part)
     if dataclasses.is_dataclass(node):
         raise UserInputError(f"{arg}: key '{key}' is a table, not a number")
+    declared = _declared_type(type(parent), parts[-1])
+    if declared in (int, float):
+        return declared
     if isinstance(node, bool) or not isinstance(node, (int, float)):
         raise UserInputError(f"{arg}: key '{key}' = {node!r} is not numeric and cannot be varied")
     return type(node)
+
+
+def _declared_type(cls, name: str):
+    """The field's declared type, ``Optional[X]`` unwrapped to X (None if not resolvable)."""
+    import types
+    import typing
+
+    try:
+        t = typing.get_type_hints(cls)[name]
+    except Exception:  # unresolvable annotation: fall back to the value's type
+        return None
+    if typing.get_origin(t) in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(t) if a is not type(None)]
+        return args[0] if len(args) == 1 else None
+    return t
 
 
 def _check_endpoints(case_raw: dict, src: str, fixed: dict, key: str, lo: float, hi: float,

@@ -150,3 +150,22 @@ def test_python_study_script_with_a_case_built_in_code(tmp_path):
     # more seal friction and a stiffer gas column both raise the peak acceleration
     a = ds["peak_accel_g"].values.reshape(4, 4)
     assert np.all(np.diff(a, axis=0) > 0) and np.all(np.diff(a, axis=1) > 0)
+
+
+def test_optional_integer_field_is_typed_from_its_declaration():
+    import dataclasses
+    from typing import Optional
+
+    from flexland.study.spec import field_type
+
+    @dataclasses.dataclass
+    class Deck:
+        seed: Optional[int] = None
+        phase_s: float | None = None
+
+    @dataclasses.dataclass
+    class Case:
+        deck: Deck = dataclasses.field(default_factory=Deck)
+
+    assert field_type(Case(), "deck.seed", "--vary") is int
+    assert field_type(Case(), "deck.phase_s", "--vary") is float
