@@ -38,6 +38,8 @@ def add_parser(sub):
                    help="design limit (acceptable region) for exceedance probabilities, e.g. "
                    "'peak_accel_g<4' or 'max_stroke_m<=0.185'")
     p.add_argument("--retry-failed", action="store_true", help="on resume, rerun failed samples")
+    p.add_argument("--dry-run", action="store_true",
+                   help="validate and print the design; run and write nothing")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--out", required=True, help="output directory (rerun to resume)")
     return p
@@ -62,6 +64,16 @@ def main(args) -> int:
         check_surface(extra[-1], spec.design.keys, spec.channel_metrics, f"--surface {text!r}")
     if extra:
         spec = dataclasses.replace(spec, surfaces=spec.surfaces + tuple(extra))
+    if args.dry_run:
+        d = spec.design
+        print(f"sweep {spec.name}: {d.method}, {d.n_samples} samples over "
+              f"{', '.join(d.keys)}; model {spec.model}; nothing run")
+        for i in range(min(d.n_samples, 10)):
+            print(f"  {i}: " + ", ".join(f"{k}={v:g}" for k, v in spec.sample_overrides(i).items()
+                                         if k in d.keys))
+        if d.n_samples > 10:
+            print(f"  ... {d.n_samples - 10} more")
+        return 0
     if args.scheduler:  # fail fast, before anything is written
         from flexland.study.executors import DaskExecutor
 

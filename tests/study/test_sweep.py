@@ -169,3 +169,12 @@ def test_optional_integer_field_is_typed_from_its_declaration():
 
     assert field_type(Case(), "deck.seed", "--vary") is int
     assert field_type(Case(), "deck.phase_s", "--vary") is float
+
+
+def test_dry_run_prints_the_design_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert cli(["sweep", str(CASE), "--lhs", "12", "--seed", "3", "--vary",
+                "carriage.mass_kg=1000:1500", "--dry-run", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "lhs, 12 samples over carriage.mass_kg" in text and "... 2 more" in text
+    assert not out.exists()
