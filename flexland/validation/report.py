@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from flexland.validation.causes import cause_for
 from flexland.validation.metrics import channel_metrics
 
