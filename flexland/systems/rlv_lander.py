@@ -65,8 +65,12 @@ class Leg:
     # flexible model (--model flexible): CB/FFRF parts replacing strut and auxiliary beam
     strut_part: str = quantity("", doc="part file of the main strut")
     aux_beam_part: str = quantity("", doc="part file of the auxiliary beam")
-    n_modes: int = quantity(8, ge=0, le=200, doc="fixed-interface CB modes per part")
+    n_modes: int = quantity(8, ge=0, le=24, doc="fixed-interface CB modes per part")
+    auto_modes: bool = quantity(False, doc="choose n_modes by convergence (flexland.convergence):"
+                                " the smallest of 4, 8, 12, 16, 24 whose peaks change < 1 % to the next")
     damping_ratio: float = quantity(0.02, ge=0, lt=1, doc="modal damping of flexible parts")
+    flexible_stiffness_scale: float = quantity(1.0, gt=0, le=1e6, doc="multiplies E of the "
+                                               "flexible parts (1000: quasi-rigid check)")
 
     def validate(self) -> str | None:
         if self.aux_hinge_height_m >= self.strut_hinge_height_m:
@@ -265,7 +269,9 @@ CHANNEL_UNITS = {
     "stability_margin": "m",  # Sec. 4.3: body CG projection to the nearest pad-to-pad line
     "energy_kinetic": "J",
     "energy_potential": "J",  # gravity + gas + end stops + ground elastic
-    "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction
+    "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction (+ modal damping)
+    "energy_strain": "J",  # elastic strain energy of the flexible parts (--model flexible)
+    "energy_flexible_kinetic": "J",  # kinetic energy of the FFRF parts (incl. vibration)
     "energy_error": "J",  # total - initial
 }
 

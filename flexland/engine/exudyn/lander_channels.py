@@ -63,15 +63,24 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         chans[key] = chans[f"{key}_1"]
     _, acc = runner.sensor_values(mbs, sens["rocket_acc"])
     chans["accel"] = acc[:, 2]
-    kinetic = 0.0
-    # FFRF parts carry modal kinetic/strain energy not reconstructed here: no energy channels
-    energy_tracked = all(p.inertia_local_kg_m2 is not None for p in sens["_parts"])
+    kinetic, flex_kinetic, strain = 0.0, 0.0, 0.0
     for j, part in enumerate(sens["_parts"]):
-        if part.node is None or (j > 0 and not energy_tracked):
+        if part.node is None:
             continue
         _, pos = runner.sensor_values(mbs, sens[(j, "pos")])
         _, vel = runner.sensor_values(mbs, sens[(j, "vel")])
         _, om = runner.sensor_values(mbs, sens[(j, "omega")])
+        if "handle" in part.extra:  # FFRF part: exact kinetic energy incl. vibration
+            from flexland.engine.exudyn.lander_flexible import flexible_part_energies
+
+            hist = [runner.sensor_values(mbs, sens[(j, k)])[1] for k in ("rot", "q", "q_t")]
+            e = flexible_part_energies(part, pos, vel, *hist[:1], om, *hist[1:], g)
+            flex_kinetic = flex_kinetic + e["kinetic"]
+            kinetic = kinetic + e["kinetic"]
+            strain = strain + e["strain"]
+            potential = potential + e["potential"] + e["strain"]
+            power = power + e["damping_power"]
+            continue
         jm = part.inertia_local_kg_m2
         kinetic = kinetic + 0.5 * part.mass_kg * np.einsum("ij,ij->i", vel, vel) \
             + 0.5 * np.einsum("ij,jk,ik->i", om, jm, om)
@@ -87,11 +96,13 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     pads = np.stack(pads_xy, axis=1)  # (k, 4, 2), legs in order around the footprint
     chans["stability_margin"] = np.array([stability_margin_m(cg, pp)[-1]
                                           for cg, pp in zip(rocket_pos[:, :2], pads)])
-    if energy_tracked:
-        dissipated = _cumtrapz(power, t)
-        total = kinetic + potential + dissipated
-        chans["energy_kinetic"] = kinetic
-        chans["energy_potential"] = potential
-        chans["energy_dissipated"] = dissipated
-        chans["energy_error"] = total - total[0]
+    dissipated = _cumtrapz(power, t)
+    total = kinetic + potential + dissipated
+    chans["energy_kinetic"] = kinetic
+    chans["energy_potential"] = potential
+    chans["energy_dissipated"] = dissipated
+    chans["energy_error"] = total - total[0]
+    if any("handle" in p.extra for p in sens["_parts"]):
+        chans["energy_strain"] = strain
+        chans["energy_flexible_kinetic"] = flex_kinetic
     return t, {k: chans[k] for k in sysdef.CHANNEL_UNITS if k in chans}

@@ -1,13 +1,25 @@
 """Flexible legs of the rocket lander (``--model flexible``): the main strut and the auxiliary
 beam of every leg become Craig-Bampton/FFRF bodies (``ffrf.add_flexible_body``) built from the
-part files ``leg.strut_part`` / ``leg.aux_beam_part`` with ``leg.n_modes`` fixed-interface
-modes; piston rod and footpad stay rigid. A part's interfaces ``end_a`` / ``end_b`` are
-mapped onto the joint points of the rigid model (strut: hinge A / buffer end C; aux beam:
-rocket B / footpad F) and offer the same marker names, so the joints of ``rlv_lander.build``
-are unchanged. The part length must match the leg geometry (1 %), else a one-line error.
+part files ``leg.strut_part`` / ``leg.aux_beam_part``; piston rod and footpad stay rigid.
 
-Energy channels are not produced for this model (modal kinetic and strain energy of the FFRF
-parts are not reconstructed from sensors yet).
+Geometry: a part file gives section, material and mesh size; its ``length_m`` is REPLACED by
+the case geometry (strut: hinge A to the buffer end C; aux beam: rocket B to footpad F at
+touchdown), so the joints at both ends close exactly for any leg geometry. Interfaces
+``end_a`` / ``end_b`` are mapped onto those points and offer the rigid model's marker names
+(strut: ``hinge``/``buffer``; aux beam: ``rocket``/``pad``), so ``rlv_lander.build`` writes
+the joints once.
+
+Modes: every part is reduced once with ``REDUCTION_MODES`` (>= ``leg.n_modes``)
+fixed-interface modes and cached (content hash); a run with n modes takes the first
+6 + n columns (static modes, then the n lowest fixed-interface modes: the CB basis of n modes
+exactly), so the mode-convergence study costs one reduction per part.
+``leg.flexible_stiffness_scale`` multiplies the FE stiffness (= Young's modulus; CB modes
+are unchanged by the scaling): 1000 gives a quasi-rigid check of the flexible chain.
+
+Energy: :func:`flexible_energy_operator` precomputes G = B^T M B over the exact velocity field
+of the FFRF body (frame translation, frame rotation acting on x_ref + Psi q, Psi q_dot), so
+the body's kinetic energy is 0.5 c^T G c per sample; strain energy 0.5 q^T K q; modal
+damping power q_dot^T D q_dot.
 """
 from __future__ import annotations
 
@@ -17,12 +29,15 @@ from pathlib import Path
 import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
+from flexland.engine.exudyn.ffrf_invariants import skew_stack
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
 from flexland.fem.cache import build_reduced_body
 from flexland.fem.part import load_part
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
+REDUCTION_MODES = 24  # fixed-interface modes computed (and cached) per part
+N_STATIC = 6  # static modes of the second interface (the first carries the floating frame)
 
 
 def _part_path(case, key: str) -> Path:
@@ -37,11 +52,43 @@ def _part_path(case, key: str) -> Path:
     return p
 
 
-def _check_length(key: str, part_name: str, part_len: float, leg_len: float) -> None:
-    if abs(part_len / leg_len - 1.0) > LENGTH_TOLERANCE:
-        raise UserInputError(
-            f"key 'leg.{key}': part {part_name} is {part_len:.6g} m between end_a and end_b, "
-            f"the leg geometry needs {leg_len:.6g} m (within {100 * LENGTH_TOLERANCE:g} %)")
+def leg_part(case, key: str, length_m: float):
+    """The part of ``leg.<key>`` with the case's length (section/material/mesh from the file)."""
+    path = _part_path(case, key)
+    part = load_part(path)
+    if tuple(part.interfaces[:2]) != ("end_a", "end_b"):
+        raise UserInputError(f"key 'leg.{key}': part {path.name} interfaces must start with "
+                             f"end_a, end_b (got {list(part.interfaces)})")
+    return dataclasses.replace(part, length_m=float(length_m), interfaces=("end_a", "end_b"))
+
+
+def truncated_body(body, n_modes: int, stiffness_scale: float = 1.0):
+    """First 6 static + ``n_modes`` fixed-interface columns; stiffness scaled."""
+    n_avail = body.mode_basis.shape[1] - body.n_static_modes
+    if n_modes > n_avail:
+        raise UserInputError(f"key 'leg.n_modes' = {n_modes}: at most {n_avail} available")
+    cols = body.n_static_modes + int(n_modes)
+    return dataclasses.replace(
+        body, mode_basis=np.ascontiguousarray(body.mode_basis[:, :cols]),
+        stiffness_matrix=body.stiffness_matrix * float(stiffness_scale),
+        fixed_interface_frequencies_hz=body.fixed_interface_frequencies_hz[:n_modes]
+        * np.sqrt(stiffness_scale))
+
+
+def reduced_leg_body(case, key: str, length_m: float):
+    """Cached CB reduction of a leg part (``REDUCTION_MODES`` modes, no free-free solve)."""
+    n_red = max(REDUCTION_MODES, int(case.leg.n_modes))
+    return build_reduced_body(leg_part(case, key, length_m), n_modes=n_red, n_free_free=0)
+
+
+def flexible_energy_operator(body) -> np.ndarray:
+    """G = B^T M B with B = [Phi_t, -skew(x_ref), Psi, -skew(Psi)] (part frame), so that the
+    kinetic energy is 0.5 c^T G c with c = [A^T v, omega_local, q_dot, kron(q, omega_local)]."""
+    psi = body.mode_basis
+    n = body.nodes_m.shape[0]
+    phi_t = np.tile(np.eye(3), (n, 1))
+    basis = np.hstack([phi_t, -skew_stack(body.nodes_m.ravel()), psi, -skew_stack(psi)])
+    return basis.T @ (body.mass_matrix @ basis)
 
 
 @dataclasses.dataclass
@@ -51,33 +98,33 @@ class FlexibleLegFactory:
     case: object
     _prepared: dict = dataclasses.field(default_factory=dict)
 
-    def _prepared_body(self, key: str, leg_length_m: float):
+    def _prepared_body(self, key: str, length_m: float):
         if key not in self._prepared:
-            path = _part_path(self.case, key)
-            _check_length(key, path.name, load_part(path).length_m, leg_length_m)  # before meshing
-            body = build_reduced_body(path, n_modes=self.case.leg.n_modes)
-            names = [i.name for i in body.interfaces]
-            if names[:2] != ["end_a", "end_b"]:
-                raise UserInputError(f"key 'leg.{key}': part {path.name} interfaces must start "
-                                     f"with end_a, end_b (got {names})")
-            prep = prepare_flexible_body(body, damping_ratio=self.case.leg.damping_ratio,
+            lg = self.case.leg
+            full = reduced_leg_body(self.case, key, length_m)
+            body = truncated_body(full, lg.n_modes, lg.flexible_stiffness_scale)
+            prep = prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
                                          interface_names=["end_a", "end_b"])
-            self._prepared[key] = (body, prep)
+            self._prepared[key] = (body, prep, flexible_energy_operator(body))
         return self._prepared[key]
 
     def _flexible(self, mbs, key, name, point_a, point_b, hint, velocity, gravity, names):
         leg_len = float(np.linalg.norm(point_b - point_a))
-        body, prep = self._prepared_body(key, leg_len)
+        body, prep, energy_op = self._prepared_body(key, leg_len)
         p_a = body.interface("end_a").reference_point_m
         p_b = body.interface("end_b").reference_point_m
-        _check_length(key, body.name, float(np.linalg.norm(p_b - p_a)), leg_len)
+        part_len = float(np.linalg.norm(p_b - p_a))
+        if abs(part_len / leg_len - 1.0) > LENGTH_TOLERANCE:
+            raise UserInputError(f"key 'leg.{key}': part {body.name} is {part_len:.6g} m between "
+                                 f"end_a and end_b, the leg geometry needs {leg_len:.6g} m")
         rot = frame_from_axis(point_b - point_a, hint) @ frame_from_axis(p_b - p_a).T
         origin = np.asarray(point_a) - rot @ p_a
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name)
         markers = {names[0]: h.marker("end_a"), names[1]: h.marker("end_b")}
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
-                    body=h.object_number, inertia_local_kg_m2=None, extra={"handle": h})
+                    body=h.object_number, inertia_local_kg_m2=None,
+                    extra={"handle": h, "energy_operator": energy_op})
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
         from flexland.engine.exudyn.rlv_lander import rigid_footpad, rigid_piston
@@ -91,3 +138,23 @@ class FlexibleLegFactory:
                                        lay["e_z"], velocity, gravity, ("rocket", "pad")),
             "footpad": rigid_footpad(mbs, case, lay, velocity, gravity, i),
         }
+
+
+def flexible_part_energies(part: Part, pos, vel, rot, omega, q, q_t, g_m_s2: float) -> dict:
+    """Per-sample kinetic, gravity-potential, strain energy and modal damping power of an FFRF
+    part from its frame-node and modal-node sensor histories (k samples)."""
+    h = part.extra["handle"]
+    inv = h.prepared.invariants
+    a = rot.reshape(-1, 3, 3)
+    v_local = np.einsum("kji,kj->ki", a, vel)
+    kron = (q[:, :, None] * omega[:, None, :]).reshape(len(q), -1)
+    c = np.hstack([v_local, omega, q_t, kron])
+    kinetic = 0.5 * np.einsum("ki,ij,kj->k", c, part.extra["energy_operator"], c)
+    com_local = inv.center_of_mass_m[None, :] + q @ inv.mPhitTPsi.T / inv.mass_kg
+    com_z = pos[:, 2] + np.einsum("kj,kj->k", a[:, 2, :], com_local)
+    strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
+    d = h.prepared.damping_reduced
+    damping_power = (np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None
+                     else np.zeros(len(q)))
+    return {"kinetic": kinetic, "potential": inv.mass_kg * g_m_s2 * com_z, "strain": strain,
+            "damping_power": damping_power}

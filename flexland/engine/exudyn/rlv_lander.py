@@ -198,6 +198,13 @@ def add_sensors(mbs, handles) -> dict:
         for name, var in (("pos", ov.Position), ("vel", ov.Velocity),
                           ("omega", ov.AngularVelocityLocal)):
             _sensor(mbs, sens, (j, name), kind="node", nodeNumber=part.node, outputVariableType=var)
+        if "handle" in part.extra:  # FFRF part: frame orientation and modal coordinates
+            modal = part.extra["handle"].modal_node
+            _sensor(mbs, sens, (j, "rot"), kind="node", nodeNumber=part.node,
+                    outputVariableType=ov.RotationMatrix)
+            _sensor(mbs, sens, (j, "q"), kind="node", nodeNumber=modal, outputVariableType=ov.Coordinates)
+            _sensor(mbs, sens, (j, "q_t"), kind="node", nodeNumber=modal,
+                    outputVariableType=ov.Coordinates_t)
     rn = handles["rocket"].node
     _sensor(mbs, sens, "rocket_acc", kind="node", nodeNumber=rn, outputVariableType=ov.Acceleration)
     _sensor(mbs, sens, "rocket_rot", kind="node", nodeNumber=rn, outputVariableType=ov.RotationMatrix)
@@ -212,19 +219,52 @@ def add_sensors(mbs, handles) -> dict:
     return sens
 
 
+def configure_flexible_solver(settings) -> None:
+    """Newton settings of ``--model flexible`` (see lander_flexible: first-step failure).
+
+    With a flexible auxiliary beam and a stiff friction regularisation (v_s <= 10 mm/s) the
+    first step's Newton iteration falls into a 2-cycle (the pad's tangential velocity flips
+    across the +-v_s band between iterations) for any fixed step down to 1e-6 s, full or
+    modified Newton, even with a system-wide numerical Jacobian; the initial state is
+    consistent (joint violations < 1e-9, initial residual equal to the rigid model's). The
+    friction law is kept: the step adapts (halved on a failed Newton solve, recovered
+    afterwards), and tolerances suit N-scale residuals (relative 1e-7)."""
+    ti = settings.timeIntegration
+    ti.adaptiveStep = True
+    ti.minimumStepSize = 1e-8
+    ti.newton.relativeTolerance = 1e-7
+    ti.newton.absoluteTolerance = 1e-5
+
+
 def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: bool = False) -> Result:
+    auto_rows = None
+    if model == "flexible" and case.leg.auto_modes:
+        from flexland.convergence import resolve_auto_modes
+
+        case, auto_rows = resolve_auto_modes(case)
     sc, mbs, handles = build(case, model)
     sens = add_sensors(mbs, handles)
     mbs.Assemble()
     settings = runner.make_settings(case.simulation, progress=progress)
     settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    if model == "flexible":
+        configure_flexible_solver(settings)
     info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
     from flexland.engine.exudyn.lander_channels import channels_from_sensors
 
     t, chans = channels_from_sensors(mbs, case, handles, sens)
+    stats = mbs.sys["dynamicSolver"].it if "dynamicSolver" in mbs.sys else None
+    if stats is not None:
+        info = {**info, "steps": int(stats.currentStepIndex),
+                "newton_iterations": int(stats.newtonStepsCount),
+                "jacobian_updates": int(stats.newtonJacobiCount)}
     meta = {"engine": "exudyn", "exudyn_version": exu.__version__, "model": model,
             "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
             "solver": case.simulation.solver, "body_mass_kg": handles["rocket"].mass_kg,
             "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
+    if model == "flexible":
+        meta["n_modes"] = case.leg.n_modes
+        if auto_rows is not None:
+            meta["mode_convergence"] = auto_rows
     del handles["keep"]
     return Result(t, chans, {k: sysdef.CHANNEL_UNITS[k] for k in chans}, meta)
