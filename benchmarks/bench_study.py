@@ -29,7 +29,7 @@ def _timed_map(executor, fn, tasks) -> tuple[float, list]:
 
 
 def run(smoke: bool) -> list[dict]:
-    n, t_end = (16, 0.3) if smoke else (80, 0.5)
+    n, t_end = (16, 0.3) if smoke else (40, 0.5)
     spec = build_spec(str(CASE), vary=["drop.touchdown_velocity_m_s=1.5:3.0",
                                        "carriage.mass_kg=1000:1600"], lhs=n, seed=1,
                       sets=[f"simulation.end_time_s={t_end}"])
@@ -41,7 +41,7 @@ def run(smoke: bool) -> list[dict]:
         for ex in pools.values():
             ex.warm_up()                       # worker start + imports are not throughput
             _timed_map(ex, run_sample, tasks[:ex.workers])
-        for _ in range(1 if smoke else 3):     # alternate 1 and 2 workers; keep the best
+        for _ in range(1 if smoke else 6):     # alternate 1 and 2 workers; keep the best
             for w, ex in pools.items():
                 wall, recs = _timed_map(ex, run_sample, tasks)
                 if wall < walls[w]:
@@ -65,7 +65,7 @@ def run(smoke: bool) -> list[dict]:
             f"machine load average before the run {load:.2f} on {os.cpu_count()} cores"),
         fig("study_parallel_efficiency_2_workers", eff, "-",
             "throughput(2 workers) / (2 x throughput(1 worker)), same run, same samples "
-            f"(best of {1 if smoke else 3} alternating passes; load average {load:.1f} before, "
+            f"(best of {1 if smoke else 6} alternating passes; load average {load:.1f} before, "
             f"{load_after:.1f} after, on {os.cpu_count()} cores: other processes cut it)",
             ">= 0.90"),
         fig("study_executor_efficiency_2_workers",

@@ -26,7 +26,7 @@ def fit_study_surfaces(spec, records: dict, out_dir: Path, surfaces) -> list[dic
     """Fit and plot every requested surface; a surface that cannot be fitted is reported."""
     out = []
     for n, s in enumerate(surfaces):
-        keys = tuple(s.keys) or tuple(k for k in spec.design.keys)
+        keys = tuple(s.keys) or tuple(k for k in spec.design.keys if k != spec.seed_key)
         x, y = surface_data(spec, records, keys, s.response)
         entry = {"form": s.form, "response": s.response, "keys": list(keys)}
         try:

@@ -61,6 +61,7 @@ class StudySpec:
     limits: tuple = ()                   # flexland.study.stats.Limit, post-processing only
     reference: dict = field(default_factory=dict)
     source_dir: str = ""                 # relative paths in the case resolve from here
+    seed_key: str | None = None          # the per-sample seed key (not an input to fit)
 
     def sample_overrides(self, i: int) -> dict:
         ov = dict(self.fixed)
@@ -260,4 +261,5 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
         check_surface(s, des.keys, chan, f"{study}: [[surface]]")
     lims = tuple(st["limits"]) + tuple(parse_limit(x) for x in limits)
     return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
-                     tuple(st["surfaces"]), st["name"], chan, lims, st["reference"], src)
+                     tuple(st["surfaces"]), st["name"], chan, lims, st["reference"], src,
+                     seed_key)
