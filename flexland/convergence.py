@@ -4,7 +4,7 @@
 Craig-Bampton modes per part (main strut and auxiliary beam alike) and returns one row per
 count: peak strut load of leg 1 (buffer axial force) and peak vehicle acceleration, plus the
 relative change of each to the NEXT count. Every count reuses the same cached reduction
-(``lander_flexible.REDUCTION_MODES`` modes, truncated), so the study costs simulations only.
+(``leg.reduction_modes`` modes, truncated; counts above it are skipped), so the study costs simulations only.
 
 Automatic choice (case key ``leg.auto_modes = true``): the smallest count whose change to the
 next count is below ``tolerance`` (1 %) for both peaks; if none is, the largest count.
@@ -25,6 +25,37 @@ import numpy as np
 
 DEFAULT_COUNTS = (4, 8, 12, 16, 24)
 DEFAULT_TOLERANCE = 0.01
+SENSOR_LOWPASS_HZ = 200.0  # accelerometer / strain-gauge conditioning band of a drop test
+
+
+def lowpass(time_s, values, cutoff_hz: float = SENSOR_LOWPASS_HZ):
+    """Zero-phase 2nd-order Butterworth low-pass on a uniform resampling of (t, y); returns
+    the filtered samples at the original times. Used to compare peaks in the band a drop
+    test measures: at h = 1e-4 s the FFRF parts' modes above ~ 1/(20 h) are not resolved and
+    their spikes in the raw accel/strut-force samples are discretisation content."""
+    from scipy.signal import butter, filtfilt
+
+    t = np.asarray(time_s, float)
+    dt = float(np.min(np.diff(t))) if t.size > 1 else 1.0
+    dt = max(dt, 1e-6)
+    tu = np.arange(t[0], t[-1] + 0.5 * dt, dt)
+    y = np.interp(tu, t, np.asarray(values, float))
+    wn = min(cutoff_hz * 2.0 * dt, 0.99)
+    b, a = butter(2, wn)
+    pad = min(3 * max(len(a), len(b)), len(y) - 1)
+    return np.interp(t, tu, filtfilt(b, a, y, padlen=pad))
+
+
+def lander_peaks(result, cutoff_hz: float | None = None) -> dict:
+    """Table-2 peaks of leg 1 (raw samples, or low-pass filtered at ``cutoff_hz``)."""
+    c, t = result.channels, result.time_s
+
+    def pk(name):
+        y = c[name] if cutoff_hz is None else lowpass(t, c[name], cutoff_hz)
+        return float(np.max(y))
+
+    return {"peak_accel_m_s2": pk("accel"), "peak_strut_force_n": pk("strut_force_1"),
+            "max_stroke_m": pk("stroke_1")}
 
 
 def _as_case(case, overrides=()):
@@ -48,7 +79,7 @@ def mode_convergence(case, counts=DEFAULT_COUNTS, overrides=()) -> list[dict]:
 
     case = _as_case(case, overrides)
     rows = []
-    for n in counts:
+    for n in [c for c in counts if c <= case.leg.reduction_modes]:
         t0 = time.perf_counter()
         r = simulate_lander(with_mode_count(case, n), model="flexible")
         rows.append({"n_modes": int(n),

@@ -68,6 +68,8 @@ class Leg:
     n_modes: int = quantity(8, ge=0, le=24, doc="fixed-interface CB modes per part")
     auto_modes: bool = quantity(False, doc="choose n_modes by convergence (flexland.convergence):"
                                 " the smallest of 4, 8, 12, 16, 24 whose peaks change < 1 % to the next")
+    reduction_modes: int = quantity(24, ge=1, le=60, doc="fixed-interface modes computed and "
+                                    "cached per part; a run takes the first n_modes")
     damping_ratio: float = quantity(0.02, ge=0, lt=1, doc="modal damping of flexible parts")
     flexible_stiffness_scale: float = quantity(1.0, gt=0, le=1e6, doc="multiplies E of the "
                                                "flexible parts (1000: quasi-rigid check)")
@@ -79,6 +81,9 @@ class Leg:
         if self.piston_rod_length_m >= 0.8 * self.strut_length_m:
             return (f"key 'leg.piston_rod_length_m' = {self.piston_rod_length_m!r}: expected < "
                     f"0.8 * leg.strut_length_m ({self.strut_length_m!r})")
+        if self.n_modes > self.reduction_modes:
+            return (f"key 'leg.n_modes' = {self.n_modes!r}: expected <= leg.reduction_modes "
+                    f"({self.reduction_modes!r})")
         return None
 
     def leg_mass_kg(self) -> float:

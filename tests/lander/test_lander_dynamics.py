@@ -9,7 +9,7 @@ import pytest
 
 from flexland.api import impact_energy_j, run_case
 from flexland.case import load_case
-from flexland.errors import SimulationDiverged, UserInputError
+from flexland.errors import SimulationDiverged
 from flexland.metrics import G0, peak
 
 LEGS = (1, 2, 3, 4)
@@ -127,20 +127,6 @@ def test_divergence_raises_with_time_and_cause(repo):
         simulate_lander(case)
     msg = str(err.value)
     assert "t = " in msg and "likely cause" in msg and "\n" not in msg
-
-
-def test_flexible_model_gives_a_one_line_reason_when_it_cannot_run(repo):
-    """Until the part files match the leg geometry (or while the FE chain is not importable)
-    ``--model flexible`` stops with a one-line UserInputError, never a traceback."""
-    case = load_case(repo / "cases" / "rlv_all_legs.toml", ["simulation.end_time_s=0.01"])
-    try:
-        run_case(case, model="flexible")
-    except UserInputError as err:
-        msg = str(err)
-        assert "\n" not in msg
-        assert "not built yet" in msg or "the leg geometry needs" in msg or "not found" in msg
-    except SimulationDiverged:
-        pytest.skip("flexible lander builds but diverges (see lander_flexible notes)")
 
 
 @pytest.mark.parametrize("name", ["rlv_all_legs", "rlv_1_2_1", "rlv_2_2"])

@@ -9,7 +9,7 @@ touchdown), so the joints at both ends close exactly for any leg geometry. Inter
 (strut: ``hinge``/``buffer``; aux beam: ``rocket``/``pad``), so ``rlv_lander.build`` writes
 the joints once.
 
-Modes: every part is reduced once with ``REDUCTION_MODES`` (>= ``leg.n_modes``)
+Modes: every part is reduced once with ``leg.reduction_modes`` (>= ``leg.n_modes``)
 fixed-interface modes and cached (content hash); a run with n modes takes the first
 6 + n columns (static modes, then the n lowest fixed-interface modes: the CB basis of n modes
 exactly), so the mode-convergence study costs one reduction per part.
@@ -36,7 +36,6 @@ from flexland.fem.cache import build_reduced_body
 from flexland.fem.part import load_part
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-REDUCTION_MODES = 24  # fixed-interface modes computed (and cached) per part
 N_STATIC = 6  # static modes of the second interface (the first carries the floating frame)
 
 
@@ -76,8 +75,8 @@ def truncated_body(body, n_modes: int, stiffness_scale: float = 1.0):
 
 
 def reduced_leg_body(case, key: str, length_m: float):
-    """Cached CB reduction of a leg part (``REDUCTION_MODES`` modes, no free-free solve)."""
-    n_red = max(REDUCTION_MODES, int(case.leg.n_modes))
+    """Cached CB reduction of a leg part (``leg.reduction_modes`` modes, no free-free solve)."""
+    n_red = max(int(case.leg.reduction_modes), int(case.leg.n_modes))
     return build_reduced_body(leg_part(case, key, length_m), n_modes=n_red, n_free_free=0)
 
 

@@ -264,6 +264,7 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
             "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
     if model == "flexible":
         meta["n_modes"] = case.leg.n_modes
+        meta["part_masses_kg"] = {k: p.mass_kg for k, p in handles["legs"][0]["parts"].items()}
         if auto_rows is not None:
             meta["mode_convergence"] = auto_rows
     del handles["keep"]

@@ -1,0 +1,77 @@
+"""Rocket lander (seed 000): wall time of --model flexible vs rigid (issue 4 item 7) and, in
+full mode, the mode-count convergence table (issue 4 item 5).
+
+Both models run the all-legs case in the same process one after the other (the CB bodies come
+from the cache: a first run reduces the two part files once, ~ 30-40 s each, not timed).
+Smoke: 0.05 s simulated; full: 0.5 s simulated + the convergence study (5 flexible runs of
+the whole case).
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from flexland.case import load_case
+
+CASE = Path(__file__).resolve().parents[1] / "cases" / "rlv_all_legs.toml"
+
+
+def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
+    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target,
+         "kind": kind}
+    if limit:
+        d["limit"] = limit
+    return d
+
+
+def _timed_run(case, model):
+    from flexland.engine.exudyn.rlv_lander import simulate_lander
+
+    t0 = time.perf_counter()
+    r = simulate_lander(case, model=model)
+    return time.perf_counter() - t0, r
+
+
+def run(smoke: bool) -> list[dict]:
+    from flexland.convergence import format_table, lander_peaks, mode_convergence
+
+    t_end = 0.05 if smoke else 0.5
+    case = load_case(CASE, [f"simulation.end_time_s={t_end}"])
+    # warm the CB cache outside the timing (first use reduces the part files)
+    _timed_run(load_case(CASE, ["simulation.end_time_s=0.001"]), "flexible")
+    t_rigid, rigid = _timed_run(case, "rigid")
+    t_flex, flex = _timed_run(case, "flexible")
+    ratio = t_flex / t_rigid
+    pr, pf = lander_peaks(rigid), lander_peaks(flex)
+    impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2
+    e_err = float(np.max(np.abs(flex.channels["energy_error"]))) / impact
+    figures = [
+        fig("lander_flexible_over_rigid_wall_ratio", ratio, "x",
+            f"wall time of --model flexible / --model rigid, rlv_all_legs, {t_end} s simulated, "
+            f"same process, cached CB bodies, {flex.meta.get('n_modes')} modes per part "
+            f"(rigid {t_rigid:.2f} s, flexible {t_flex:.2f} s; flexible "
+            f"{flex.meta.get('steps')} steps, {flex.meta.get('newton_iterations')} Newton "
+            f"iterations, {flex.meta.get('jacobian_updates')} Jacobians)",
+            "<= 20", "speed", {"max": 20.0}),
+        fig("lander_flexible_wall_per_simulated_s", t_flex / t_end, "s/s",
+            "flexible lander wall time per simulated second (informative; shared machine)"),
+        fig("lander_flexible_energy_error", e_err, "-",
+            "max |energy balance error| / impact energy, flexible all-legs run (FFRF kinetic, "
+            "strain and modal damping terms included)", "< 0.02", "accuracy", {"max": 0.02}),
+        fig("lander_flexible_vs_rigid_peak_strut_force", pf["peak_strut_force_n"]
+            / pr["peak_strut_force_n"] - 1, "-",
+            "flexible / rigid - 1, peak buffer axial force of leg 1 (raw samples)", None, "accuracy"),
+        fig("lander_flexible_vs_rigid_peak_accel", pf["peak_accel_m_s2"] / pr["peak_accel_m_s2"] - 1,
+            "-", "flexible / rigid - 1, peak vehicle acceleration (raw samples)", None, "accuracy"),
+    ]
+    if not smoke:
+        rows = mode_convergence(load_case(CASE, []))
+        last = rows[-2]
+        figures.append(fig(
+            "lander_mode_convergence_last_change", max(last["change_strut_force_to_next"],
+                                                       last["change_accel_to_next"]), "-",
+            "relative change of peak strut load / accel from 16 to 24 CB modes per part; "
+            "table:\n" + format_table(rows), "< 0.01", "accuracy", {"max": 0.01}))
+    return figures
