@@ -24,6 +24,10 @@ damping power q_dot^T D q_dot.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
+import os
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -32,11 +36,11 @@ from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import skew_stack
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
-from flexland.fem.cache import build_reduced_body
+from flexland.fem.cache import build_reduced_body, cache_key, default_cache_dir
 from flexland.fem.part import load_part
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-N_STATIC = 6  # static modes of the second interface (the first carries the floating frame)
+PREPARED_VERSION = 1  # bump when the prepared-body content changes
 
 
 def _part_path(case, key: str) -> Path:
@@ -58,7 +62,9 @@ def leg_part(case, key: str, length_m: float):
     if tuple(part.interfaces[:2]) != ("end_a", "end_b"):
         raise UserInputError(f"key 'leg.{key}': part {path.name} interfaces must start with "
                              f"end_a, end_b (got {list(part.interfaces)})")
-    return dataclasses.replace(part, length_m=float(length_m), interfaces=("end_a", "end_b"))
+    # rounded to 1 nm: world-frame round-off of a tilted pose must not change the cache key
+    return dataclasses.replace(part, length_m=round(float(length_m), 9),
+                               interfaces=("end_a", "end_b"))
 
 
 def truncated_body(body, n_modes: int, stiffness_scale: float = 1.0):
@@ -80,6 +86,41 @@ def reduced_leg_body(case, key: str, length_m: float):
     return build_reduced_body(leg_part(case, key, length_m), n_modes=n_red, n_free_free=0)
 
 
+def prepared_leg_body(case, key: str, length_m: float) -> dict:
+    """What a run needs of a leg part (FFRF invariants, restricted basis, damping, energy
+    operator, interface points), cached on disk next to the CB cache: a rerun neither loads
+    the FE matrices nor recomputes the invariants (both O(mesh size))."""
+    lg = case.leg
+    n_red = max(int(lg.reduction_modes), int(lg.n_modes))
+    part = leg_part(case, key, length_m)
+    tag = json.dumps({"cb": cache_key(part, n_red, 0), "n": int(lg.n_modes),
+                      "scale": float(lg.flexible_stiffness_scale), "zeta": float(lg.damping_ratio),
+                      "v": PREPARED_VERSION}, sort_keys=True)
+    path = default_cache_dir() / f"{part.name}-prep-{hashlib.sha256(tag.encode()).hexdigest()[:16]}.pkl"
+    if path.is_file():
+        try:
+            with open(path, "rb") as fh:
+                data = pickle.load(fh)
+            if data.get("tag") == tag:
+                return data
+        except Exception:  # unreadable: rebuild below
+            pass
+    body = truncated_body(reduced_leg_body(case, key, length_m), lg.n_modes,
+                          lg.flexible_stiffness_scale)
+    data = {"tag": tag, "name": body.name,
+            "prepared": prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
+                                              interface_names=["end_a", "end_b"]),
+            "energy_operator": flexible_energy_operator(body),
+            "end_a_m": body.interface("end_a").reference_point_m,
+            "end_b_m": body.interface("end_b").reference_point_m}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
+    with open(tmp, "wb") as fh:
+        pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(tmp, path)
+    return data
+
+
 def flexible_energy_operator(body) -> np.ndarray:
     """G = B^T M B with B = [Phi_t, -skew(x_ref), Psi, -skew(Psi)] (part frame), so that the
     kinetic energy is 0.5 c^T G c with c = [A^T v, omega_local, q_dot, kron(q, omega_local)]."""
@@ -97,25 +138,19 @@ class FlexibleLegFactory:
     case: object
     _prepared: dict = dataclasses.field(default_factory=dict)
 
-    def _prepared_body(self, key: str, length_m: float):
+    def _prepared_body(self, key: str, length_m: float) -> dict:
         if key not in self._prepared:
-            lg = self.case.leg
-            full = reduced_leg_body(self.case, key, length_m)
-            body = truncated_body(full, lg.n_modes, lg.flexible_stiffness_scale)
-            prep = prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
-                                         interface_names=["end_a", "end_b"])
-            self._prepared[key] = (body, prep, flexible_energy_operator(body))
+            self._prepared[key] = prepared_leg_body(self.case, key, length_m)
         return self._prepared[key]
 
     def _flexible(self, mbs, key, name, point_a, point_b, hint, velocity, gravity, names):
         leg_len = float(np.linalg.norm(point_b - point_a))
-        body, prep, energy_op = self._prepared_body(key, leg_len)
-        p_a = body.interface("end_a").reference_point_m
-        p_b = body.interface("end_b").reference_point_m
+        data = self._prepared_body(key, leg_len)
+        prep, p_a, p_b = data["prepared"], data["end_a_m"], data["end_b_m"]
         part_len = float(np.linalg.norm(p_b - p_a))
         if abs(part_len / leg_len - 1.0) > LENGTH_TOLERANCE:
-            raise UserInputError(f"key 'leg.{key}': part {body.name} is {part_len:.6g} m between "
-                                 f"end_a and end_b, the leg geometry needs {leg_len:.6g} m")
+            raise UserInputError(f"key 'leg.{key}': part {data['name']} is {part_len:.6g} m "
+                                 f"between end_a and end_b, the leg geometry needs {leg_len:.6g} m")
         rot = frame_from_axis(point_b - point_a, hint) @ frame_from_axis(p_b - p_a).T
         origin = np.asarray(point_a) - rot @ p_a
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
@@ -123,7 +158,7 @@ class FlexibleLegFactory:
         markers = {names[0]: h.marker("end_a"), names[1]: h.marker("end_b")}
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
-                    extra={"handle": h, "energy_operator": energy_op})
+                    extra={"handle": h, "energy_operator": data["energy_operator"]})
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
         from flexland.engine.exudyn.rlv_lander import rigid_footpad, rigid_piston
