@@ -256,6 +256,8 @@ def _leg_channels():
     units = {}
     for i in range(1, N_LEGS + 1):
         units[f"strut_force_{i}"] = "N"  # buffer axial force, compression positive
+        units[f"strut_gauge_force_{i}"] = "N"  # flexible: main-strut axial force at mid-length
+        #                                        (strain gauges), compression positive
         units[f"stroke_{i}"] = "m"  # buffer compression
         units[f"stroke_rate_{i}"] = "m/s"
         units[f"ground_force_{i}"] = "N"  # vertical footpad contact force

@@ -58,6 +58,9 @@ def test_flexible_all_legs_is_symmetric_and_conserves_energy(flex_all_legs):
                 "energy_strain", "energy_flexible_kinetic"):
         assert key in r.channels
     assert np.max(r.channels["energy_strain"]) > 1.0  # the parts really deform
+    # mid-strut strain-gauge axial force ~ the buffer force it transmits (strut inertia aside)
+    gauge, buffer = np.max(r.channels["strut_gauge_force_1"]), np.max(r.channels["strut_force_1"])
+    assert abs(gauge / buffer - 1) < 0.05, (gauge, buffer)
     impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2
     assert np.max(np.abs(r.channels["energy_error"])) < 0.02 * impact
 

@@ -59,6 +59,12 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         power = power + (oleo.buffer_dissipated_power_w(sd, bp)
                          + (normal - contact.impact_elastic_force_n(pen, gp)) * pen_rate
                          + mu * normal * speed)
+    for i, leg in enumerate(handles["legs"]):
+        strut = leg["parts"]["strut"]
+        if "gauge_row" in strut.extra:  # compression positive, like strut_force
+            j = sens["_parts"].index(strut)
+            q = runner.sensor_values(mbs, sens[(j, "q")])[1]
+            chans[f"strut_gauge_force_{i + 1}"] = -(q @ strut.extra["gauge_row"])
     for key in ("strut_force", "stroke", "ground_force"):
         chans[key] = chans[f"{key}_1"]
     _, acc = runner.sensor_values(mbs, sens["rocket_acc"])

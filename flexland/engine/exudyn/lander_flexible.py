@@ -40,7 +40,7 @@ from flexland.fem.cache import build_reduced_body, cache_key, default_cache_dir
 from flexland.fem.part import load_part
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-PREPARED_VERSION = 1  # bump when the prepared-body content changes
+PREPARED_VERSION = 2  # bump when the prepared-body content changes
 
 
 def _part_path(case, key: str) -> Path:
@@ -107,7 +107,7 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
             pass
     body = truncated_body(reduced_leg_body(case, key, length_m), lg.n_modes,
                           lg.flexible_stiffness_scale)
-    data = {"tag": tag, "name": body.name,
+    data = {"tag": tag, "name": body.name, "gauge_row": axial_gauge_row(body, part, lg.flexible_stiffness_scale),
             "prepared": prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
                                               interface_names=["end_a", "end_b"]),
             "energy_operator": flexible_energy_operator(body),
@@ -129,6 +129,28 @@ def flexible_energy_operator(body) -> np.ndarray:
     phi_t = np.tile(np.eye(3), (n, 1))
     basis = np.hstack([phi_t, -skew_stack(body.nodes_m.ravel()), psi, -skew_stack(psi)])
     return basis.T @ (body.mass_matrix @ basis)
+
+
+def axial_gauge_row(body, part, stiffness_scale: float = 1.0,
+                    half_width_m: float = 0.15) -> np.ndarray:
+    """Row r with N = r @ q: axial force (tension positive) at mid-length, as strain gauges
+    at mid-strut measure it. Least-squares fit u_z = a + b z + c x + d y + e xz + f yz of the
+    modal axial displacements of the nodes within +-half_width_m of L/2 (bending cancels in
+    b); N = E A b with the part's section area and the (scaled) modulus."""
+    nodes = body.nodes_m
+    zc = 0.5 * part.length_m
+    sel = np.flatnonzero(np.abs(nodes[:, 2] - zc) < half_width_m)
+    x, y, z = nodes[sel, 0], nodes[sel, 1], nodes[sel, 2] - zc
+    fit = np.linalg.pinv(np.column_stack([np.ones_like(z), z, x, y, x * z, y * z]))
+    if part.shape == "tube":
+        ri = part.outer_radius_m - (part.wall_thickness_m or part.outer_radius_m)
+        area = np.pi * (part.outer_radius_m**2 - ri**2)
+    else:
+        t = part.wall_thickness_m
+        inner = (part.width_m - 2 * t) * (part.height_m - 2 * t) if t else 0.0
+        area = part.width_m * part.height_m - inner
+    modulus = part.material.youngs_modulus_pa * stiffness_scale
+    return modulus * area * (fit[1] @ body.mode_basis[3 * sel + 2, :])
 
 
 @dataclasses.dataclass
@@ -158,7 +180,8 @@ class FlexibleLegFactory:
         markers = {names[0]: h.marker("end_a"), names[1]: h.marker("end_b")}
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
-                    extra={"handle": h, "energy_operator": data["energy_operator"]})
+                    extra={"handle": h, "energy_operator": data["energy_operator"],
+                           "gauge_row": data["gauge_row"]})
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
         from flexland.engine.exudyn.rlv_lander import rigid_footpad, rigid_piston

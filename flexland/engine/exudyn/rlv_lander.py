@@ -1,4 +1,7 @@
-"""Seed-000 rocket lander in exudyn: rigid 5.2 t vehicle on four inverted legs.
+"""Seed-000 rocket lander in exudyn: rigid 5.2 t vehicle on four inverted legs, with rigid
+legs (``model="rigid"``) or CB/FFRF main struts and auxiliary beams (``model="flexible"``,
+:mod:`lander_flexible`; same joints, forces and channels, plus ``strut_gauge_force_i``, the
+mid-strut axial force, and FFRF strain/kinetic energy in the energy balance).
 
 Per leg (paper Sec. 1.3): main strut (outer cylinder) on a revolute joint to the rocket; the
 piston rod on a cylindrical joint to the strut, carrying the buffer force (eqs 1-5) along the
