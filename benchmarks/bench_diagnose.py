@@ -26,6 +26,7 @@ def _scenarios(seeds) -> list:
     for seed in seeds:
         out += [(S.single_cause(c, seed), seed) for c in S.CAUSE_IDS]
         out += [(S.null_scenario(seed), seed), (S.gain_error_scenario(seed), seed),
+                (S.lowpass_artefact_scenario(seed), seed),
                 (S.variant_scenario(seed), seed), (S.modal_mass_scenario(seed), seed),
                 (S.two_effect_scenario(seed), seed)]
     return out
@@ -116,8 +117,9 @@ def run(smoke: bool) -> list[dict]:
             "named cause is the hidden one. Confusion (hidden x named):\n" + confusion_markdown(table),
             1.0, limit={"min": 0.8}),
         fig("diagnose_null_false_positive_rate", fp, "1",
-            "fraction of campaigns without a physical effect (nominal physics, or one gauge gain "
-            "8-12 % off) where a cause is named", 0.0, limit={"max": 0.34}),
+            "fraction of campaigns without a physical effect (nominal physics, one gauge gain "
+            "8-12 % off, or unstated 80-120 Hz sensor filters) where a cause is named", 0.0,
+            limit={"max": 0.34}),
         fig("diagnose_median_validate_gain", statistics.median(gains) if gains else 0.0, "1",
             "median relative reduction of the validate error over correctly named single-cause "
             "campaigns", 0.5, limit={"min": 0.5}),

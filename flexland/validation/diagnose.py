@@ -9,8 +9,10 @@
    error on the validate runs (``score``: relative reduction of the validate error, of the
    calibrate error when there are no validate runs). A cause is eligible when its BIC beats
    the baseline by more than ``MIN_DELTA_BIC`` and its score is at least ``MIN_GAIN``.
-   Ranking: eligible causes first, then by dBIC. The top cause is named only when eligible;
-   otherwise ``cause: null`` (what is left is noise or a sensor artefact).
+   Ranking: eligible causes first, then by dBIC. The top cause is named only when eligible
+   and when it beats the sensor-artefact hypothesis (:mod:`flexland.validation.artefacts`,
+   unknown per-channel low-pass) by dBIC and by ``ARTEFACT_MARGIN`` in score; otherwise
+   ``cause: null`` (what is left is noise or a sensor artefact).
 """
 from __future__ import annotations
 
@@ -25,11 +27,13 @@ import numpy as np
 
 from flexland.results import write_json
 from flexland.validation import fit
+from flexland.validation.artefacts import fit_sensor_lowpass
 from flexland.validation.campaign import load_campaign
 from flexland.validation.causes import applicable_causes, catalog, cause_for
 
 MIN_DELTA_BIC = 10.0  # "very strong" evidence on the Kass-Raftery scale
 MIN_GAIN = 0.2  # relative error reduction required to name a cause
+ARTEFACT_MARGIN = 0.1  # a cause must beat the sensor-artefact hypothesis by this score
 
 
 def _progress(msg: str, quiet: bool) -> None:
@@ -149,12 +153,14 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             # most parameters first: the longest fits start first on the 2 cores
             order = sorted(cands, key=lambda c: -len(c.params))
             futs = {pool.submit(_fit_task, camp, settings, c.id, system, feats): c.id for c in order}
+            artefact = fit_sensor_lowpass(ev)  # cheap (no simulation): meanwhile, here
             for fut in futs:
                 results.append(fut.result())
                 r = results[-1]
                 _progress(f"fitted {r['cause']} in {r['wall_time_s']:.1f} s "
                           f"({r['n_evaluations']} evaluations)", quiet)
     else:
+        artefact = fit_sensor_lowpass(ev)
         for c in cands:
             r = fit.fit_cause(ev, c, feats)
             results.append(r)
@@ -191,6 +197,11 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     ranking.sort(key=lambda e: (not e["eligible"], -e["delta_bic"]))
     top = ranking[0] if ranking else None
     named = bool(top and top["eligible"])
+    art = _score_artefact(artefact, n, n_eff, sigma2, bic0, aic0, base, base_val)
+    if named and art and (art["delta_bic"] >= top["delta_bic"]
+                          or art["score"] >= top["score"] - ARTEFACT_MARGIN):
+        named = False
+        top["vetoed_by"] = "sensor_lowpass"
     ext = top if named else None
     doc = {
         "cause": top["cause"] if named else None,
@@ -205,11 +216,12 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
-                     "reason": _reason(top, named)},
+                     "reason": _reason(top, named, art)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains,
                      "note": "touchdown instant in data time per run and gauge gain per channel "
                              "(baseline fit); sensor artefacts, not causes"},
+        "artefacts": [art] if art else [],
         "signatures": feats,
         "not_applicable": {c.id: c.not_applicable_reason for c in reg.values()
                            if not c.applicable(system)},
@@ -231,9 +243,23 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     return doc
 
 
-def _reason(top, named: bool) -> str:
+def _score_artefact(a, n, n_eff, sigma2, bic0, aic0, base, base_val) -> dict | None:
+    if not a:
+        return None
+    bic, aic = fit.information_criteria(a["rss"], n, a["n_params"], n_eff, sigma2)
+    new, old = ((a["validate_error"], base_val.error) if base_val is not None and "validate_error" in a
+                else (a["calibrate_error"], base.error))
+    return dict(a, delta_bic=float(bic0 - bic), delta_aic=float(aic0 - aic),
+                score=float(1.0 - new / old) if old > 0 else 0.0)
+
+
+def _reason(top, named: bool, art=None) -> str:
     if top is None:
         return "no applicable cause"
+    if top.get("vetoed_by"):
+        cut = ", ".join(f"{k.split('.')[0]} {v:.0f} Hz" for k, v in art["params"].items())
+        return (f"best cause {top['cause']} ({100 * top['score']:.0f} %) is matched by an unstated "
+                f"sensor low-pass ({cut}: {100 * art['score']:.0f} %): a sensor artefact, not a cause")
     if named:
         return f"{top['cause']} reduces the error by {100 * top['score']:.0f} % with dBIC {top['delta_bic']:.0f}"
     if top["delta_bic"] <= MIN_DELTA_BIC:

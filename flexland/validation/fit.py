@@ -79,10 +79,14 @@ class Evaluator:
         self.sim_time_s = 0.0
         nominal = {}
         self.prepared = {}
+        self.nominal_results = {}  # run name -> (case, Result) of the nominal model
         for run in campaign.runs:
             if run.is_peaks:
                 continue
-            tr = self._traces(run, {}, list(run.channels))
+            case, res = self._result(run, {})
+            self.nominal_results[run.name] = (case, res)
+            tr = align.model_traces(res, list(run.channels), settings.lowpass_hz,
+                                    campaign.sensors, gravity_m_s2(case))
             nominal[run.name] = tr
             self.prepared[run.name] = align.prepare_run(run, tr, settings.lowpass_hz,
                                                         settings.window_s, settings.max_offset_s)

@@ -26,7 +26,7 @@ class Scenario:
     variant: str | None = None
     variant_params: dict = field(default_factory=dict)
     gain_errors: dict = field(default_factory=dict)
-    also_acceptable: tuple = ()  # for model variants: causes that describe the same physics
+    lowpass_hz_range: tuple = (300.0, 800.0)  # unstated sensor anti-alias cut-offs
 
 
 def _log_uniform(rng, lo, hi):
@@ -68,6 +68,12 @@ def gain_error_scenario(seed: int) -> Scenario:
     return Scenario(f"gain_{ch}_s{seed}", None, gain_errors={ch: g})
 
 
+def lowpass_artefact_scenario(seed: int) -> Scenario:
+    """Nominal physics seen through unstated 80-120 Hz sensor filters (below the analysis
+    low-pass): the slowed onset looks like a compliance but is a sensor artefact."""
+    return Scenario(f"lowpass_artefact_s{seed}", None, lowpass_hz_range=(80.0, 120.0))
+
+
 def variant_scenario(seed: int) -> Scenario:
     """Rate-dependent polytropic exponent (scipy model variant): the catalog has a
     constant exponent only; it must still name gas_polytropic_exponent."""
@@ -100,7 +106,8 @@ def two_effect_scenario(seed: int) -> Scenario:
 
 def build(scn: Scenario, out_dir, seed: int, n_runs: int = 5, record_s: float = 0.56):
     """``record_s``: measured duration after touchdown (shorter = faster diagnosis)."""
-    sensor = SensorModel(gain_errors=dict(scn.gain_errors), record_s=record_s)
+    sensor = SensorModel(gain_errors=dict(scn.gain_errors), record_s=record_s,
+                         lowpass_hz_range=scn.lowpass_hz_range)
     return synth_campaign("drop_rig", out_dir, causes=scn.causes, params=scn.params, seed=seed,
                           n_runs=n_runs, sensor=sensor, variant=scn.variant,
                           variant_params=scn.variant_params or None)

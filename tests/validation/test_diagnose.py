@@ -33,8 +33,8 @@ def test_hidden_cause_named_and_validate_error_halved(cause, tmp_path_factory):
     assert doc["extended"]["validate_error"] <= 0.5 * doc["baseline"]["validate_error"]
 
 
-@pytest.mark.parametrize("scn", [S.null_scenario(SEED), S.gain_error_scenario(SEED)],
-                         ids=lambda s: s.name)
+@pytest.mark.parametrize("scn", [S.null_scenario(SEED), S.gain_error_scenario(SEED),
+                                 S.lowpass_artefact_scenario(SEED)], ids=lambda s: s.name)
 def test_nominal_physics_and_gauge_gain_error_give_null(scn, tmp_path_factory):
     doc = _diagnose(scn, tmp_path_factory)
     assert doc["cause"] is None, doc["decision"]["reason"]
@@ -42,6 +42,10 @@ def test_nominal_physics_and_gauge_gain_error_give_null(scn, tmp_path_factory):
     if scn.gain_errors:  # the artefact is absorbed by the gain nuisance, and reported there
         (ch, g), = scn.gain_errors.items()
         assert abs(doc["nuisance"]["gains"][ch] / g - 1.0) < 0.03, doc["nuisance"]["gains"]
+    if scn.lowpass_hz_range[1] < 150:  # the sensor filters are recovered as the artefact
+        (art,) = doc["artefacts"]
+        for v in art["params"].values():
+            assert 0.6 * scn.lowpass_hz_range[0] < v < 1.4 * scn.lowpass_hz_range[1], art["params"]
 
 
 def test_model_variant_not_in_catalog_is_explained(tmp_path_factory):
