@@ -27,6 +27,6 @@ def main(args) -> int:
                    iso=not args.no_iso)
     b, x = doc["baseline"], doc["extended"]
     err = "validate" if b["validate_error"] is not None else "calibrate"
-    print(f"cause: {doc['cause']}; {err} error {b[err + '_error']:.4f} -> {x[err + '_error']:.4f} "
+    print(f"cause: {doc['cause'] or 'null'}; {err} error {b[err + '_error']:.4f} -> {x[err + '_error']:.4f} "
           f"(gain {100 * doc['gain']:.1f} %); wrote {args.out}/diagnosis.json, report.md")
     return 0

@@ -230,7 +230,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         "campaign": str(campaign_dir),
     }
     doc["wall_time_s"] = time.perf_counter() - t_start
-    _progress(f"cause: {doc['cause']} ({doc['decision']['reason']}); "
+    _progress(f"cause: {doc['cause'] or 'null'} ({doc['decision']['reason']}); "
               f"{doc['wall_time_s']:.1f} s", quiet)
     if out_dir is not None:
         out = Path(out_dir)

@@ -137,6 +137,11 @@ def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = Tru
                      f"{e['delta_aic']:.1f} | {ps} | {e['evidence']} |")
     for cid, why in doc["not_applicable"].items():
         lines.append(f"| - | {cid} | not applicable | | | | {why} |")
+    for a in doc.get("artefacts", []):
+        cut = ", ".join(f"{k} = {v:.0f} Hz" for k, v in a["params"].items())
+        lines += ["", f"Sensor-artefact hypothesis `{a['artefact']}` (unstated sensor low-pass, "
+                  f"not a cause): {cut}; score {100 * a['score']:.1f} %, dBIC {a['delta_bic']:.1f}. "
+                  "A cause is named only when it beats this hypothesis."]
     lines += ["", "## Nuisance parameters (sensor artefacts, not causes)", "",
               "| run | touchdown in data time [ms] |", "|---|---|"]
     lines += [f"| {k} | {1e3 * v:.2f} |" for k, v in doc["nuisance"]["offsets_s"].items()]
