@@ -35,6 +35,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
@@ -44,12 +45,12 @@ from flexland.errors import UserInputError
 G0 = 9.80665
 ROLES = ("calibrate", "validate")
 BASE_CHANNELS = ("accel", "strut_force", "stroke", "ground_force", "stroke_rate")
-PEAK_UNITS = {"g": G0, "n": 1.0, "m": 1.0, "m_s2": 1.0}
+PEAK_UNITS = MappingProxyType({"g": G0, "n": 1.0, "m": 1.0, "m_s2": 1.0})
 _PEAK_RE = re.compile(r"^(peak|max)_(?P<ch>[a-z_]+?)(?P<leg>_\d+)?_(?P<unit>g|n|m_s2|m)$")
-_TOP_KEYS = {"case", "description", "run", "sensors", "analysis", "peaks_file", "peaks_uncertainty",
-             "notes", "name"}
-_RUN_KEYS = {"file", "role", "condition", "name", "peaks", "notes", "case"}
-_SENSOR_KEYS = {"lowpass_hz", "gain_known", "order"}
+_TOP_KEYS = frozenset({"case", "description", "run", "sensors", "analysis", "peaks_file", "peaks_uncertainty",
+             "notes", "name"})
+_RUN_KEYS = frozenset({"file", "role", "condition", "name", "peaks", "notes", "case"})
+_SENSOR_KEYS = frozenset({"lowpass_hz", "gain_known", "order"})
 
 
 @dataclass

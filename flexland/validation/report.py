@@ -3,12 +3,13 @@ run, residuals, ranking table, per-channel metrics (NRMSE, peaks, Sprague-Geers,
 from __future__ import annotations
 
 from pathlib import Path
+from types import MappingProxyType
 
 from flexland.validation.causes import cause_for
 from flexland.validation.metrics import channel_metrics
 
-UNITS = {"accel": ("g", 1 / 9.80665), "strut_force": ("kN", 1e-3), "stroke": ("mm", 1e3),
-         "ground_force": ("kN", 1e-3)}
+UNITS = MappingProxyType({"accel": ("g", 1 / 9.80665), "strut_force": ("kN", 1e-3), "stroke": ("mm", 1e3),
+         "ground_force": ("kN", 1e-3)})
 
 
 def _unit(ch: str):

@@ -10,6 +10,7 @@ exudyn engine; the catalog then has to explain the data with its own parameteris
 from __future__ import annotations
 
 import dataclasses
+from types import MappingProxyType
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -17,8 +18,8 @@ from scipy.integrate import solve_ivp
 from flexland.physics import contact, oleo
 from flexland.results import Result
 
-VARIANTS = {"rate_dependent_gas": {"gamma_static": 1.05, "gamma_dynamic": 1.40,
-                                   "rate_scale_m_s": 0.5}}
+VARIANTS = MappingProxyType({"rate_dependent_gas": MappingProxyType(
+    {"gamma_static": 1.05, "gamma_dynamic": 1.40, "rate_scale_m_s": 0.5})})
 
 
 def simulate_variant(case, name: str, params: dict) -> Result:
