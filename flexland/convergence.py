@@ -29,21 +29,19 @@ SENSOR_LOWPASS_HZ = 200.0  # accelerometer / strain-gauge conditioning band of a
 
 
 def lowpass(time_s, values, cutoff_hz: float = SENSOR_LOWPASS_HZ):
-    """Zero-phase 2nd-order Butterworth low-pass on a uniform resampling of (t, y); returns
-    the filtered samples at the original times. Used to compare peaks in the band a drop
-    test measures: at h = 1e-4 s the FFRF parts' modes above ~ 1/(20 h) are not resolved and
-    their spikes in the raw accel/strut-force samples are discretisation content."""
-    from scipy.signal import butter, filtfilt
+    """Zero-phase Gaussian low-pass (-3 dB at ``cutoff_hz``, a positive kernel: no overshoot
+    on the steep touchdown rise, unlike a Butterworth) on a uniform resampling of (t, y);
+    returns the filtered samples at the original times. Used to compare peaks in the band a
+    drop test measures: at h = 1e-4 s the FFRF parts' modes above ~ 1/(20 h) are not
+    resolved and their spikes in the raw accel/strut-force samples are discretisation content."""
+    from scipy.ndimage import gaussian_filter1d
 
     t = np.asarray(time_s, float)
-    dt = float(np.min(np.diff(t))) if t.size > 1 else 1.0
-    dt = max(dt, 1e-6)
+    dt = max(float(np.min(np.diff(t))) if t.size > 1 else 1.0, 1e-6)
     tu = np.arange(t[0], t[-1] + 0.5 * dt, dt)
     y = np.interp(tu, t, np.asarray(values, float))
-    wn = min(cutoff_hz * 2.0 * dt, 0.99)
-    b, a = butter(2, wn)
-    pad = min(3 * max(len(a), len(b)), len(y) - 1)
-    return np.interp(t, tu, filtfilt(b, a, y, padlen=pad))
+    sigma_s = np.sqrt(np.log(2.0)) / (2.0 * np.pi * cutoff_hz)
+    return np.interp(t, tu, gaussian_filter1d(y, sigma_s / dt, mode="nearest"))
 
 
 def lander_peaks(result, cutoff_hz: float | None = None) -> dict:

@@ -76,13 +76,13 @@ def test_very_stiff_flexible_legs_reproduce_the_rigid_peaks(repo, coarse_parts, 
     rigid_case = dataclasses.replace(case, leg=dataclasses.replace(
         case.leg, strut_mass_kg=masses["strut"], aux_beam_mass_kg=masses["aux_beam"]))
     rigid = simulate_lander(rigid_case)
-    # in the band a drop test measures (200 Hz): at h = 1e-4 s the x1000 parts' modes
+    # in the band a drop test measures (200 Hz, Gaussian): at h = 1e-4 s the x1000 parts' modes
     # (tens of kHz) are unresolved, their raw-sample spikes are discretisation content
     p_stiff, p_rigid, p_soft = (_peaks(r, 200.0) for r in (stiff, rigid, soft))
     for key in p_rigid:
         assert abs(p_stiff[key] / p_rigid[key] - 1) < 0.02, (key, p_stiff, p_rigid)
-    # ... while the real (aluminium) legs do change the strut load
-    assert abs(p_soft["strut"] / p_rigid["strut"] - 1) > 0.02, (p_soft, p_rigid)
+    # ... while the real (aluminium) legs do change the touchdown acceleration (~ +6 %)
+    assert abs(p_soft["accel"] / p_rigid["accel"] - 1) > 0.02, (p_soft, p_rigid)
 
 
 @pytest.mark.parametrize("name", ["rlv_all_legs", "rlv_1_2_1", "rlv_2_2"])
@@ -112,3 +112,13 @@ def test_choose_mode_count_takes_the_first_converged_count():
                             (16, 0.001, 0.001), (24, None, None))]
     assert choose_mode_count(rows) == 12
     assert choose_mode_count(rows, tolerance=1e-4) == 24
+
+
+def test_auto_modes_picks_a_count_from_the_convergence_study(repo, coarse_parts):
+    case, r = run_flexible(repo, "rlv_all_legs", coarse_parts + [
+        "leg.reduction_modes=8", "leg.auto_modes=true", "simulation.end_time_s=0.01"])
+    rows = r.meta["mode_convergence"]
+    assert [row["n_modes"] for row in rows] == [4, 8]  # counts above reduction_modes skipped
+    from flexland.convergence import choose_mode_count
+
+    assert r.meta["n_modes"] == choose_mode_count(rows)

@@ -226,12 +226,17 @@ def configure_flexible_solver(settings) -> None:
     """Newton settings of ``--model flexible`` (see lander_flexible: first-step failure).
 
     With a flexible auxiliary beam and a stiff friction regularisation (v_s <= 10 mm/s) the
-    first step's Newton iteration falls into a 2-cycle (the pad's tangential velocity flips
-    across the +-v_s band between iterations) for any fixed step down to 1e-6 s, full or
-    modified Newton, even with a system-wide numerical Jacobian; the initial state is
-    consistent (joint violations < 1e-9, initial residual equal to the rigid model's). The
-    friction law is kept: the step adapts (halved on a failed Newton solve, recovered
-    afterwards), and tolerances suit N-scale residuals (relative 1e-7)."""
+    first step's Newton iteration falls into a 2-cycle (residual alternating between two
+    values, contraction ~1) for any fixed step down to 1e-5 s, with modified or full Newton,
+    spectral radius 0-0.9, and even with a system-wide numerical Jacobian, so neither the
+    analytic Jacobian nor the impact size is the cause; the initial state is consistent (joint
+    violations < 1e-9, initial residual equal to the rigid model's) and the rigid model
+    converges down to v_s = 1e-5 m/s. Friction off, v0 = 0 or v_s >= 50 mm/s converge: the
+    nonsmooth stick band of the friction law, reached through the compliant pad, is narrower
+    than the Newton correction of the first step. The friction law is kept: the step adapts
+    (exudyn halves it after a failed Newton solve and recovers it afterwards; ~ 7 % more
+    steps over 0.5 s, all near touchdown), and tolerances suit N-scale residuals (rel. 1e-7).
+    Halving simulation.step_s changes the flexible peaks by < 0.1 %."""
     ti = settings.timeIntegration
     ti.adaptiveStep = True
     ti.minimumStepSize = 1e-8
