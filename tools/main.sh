@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash tools/setup.sh
 OUT=${1:-out/main}
-CASE=${FLEXLAND_MAIN_CASE:-drop_rig}
+CASE=${FLEXLAND_MAIN_CASE:-rlv_all_legs}
 exec .venv/bin/flexland compare "$CASE" --out "$OUT"
