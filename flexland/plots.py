@@ -19,21 +19,38 @@ DISPLAY = {
 }
 
 
+def _label_scale(ch: str):
+    if ch in DISPLAY:
+        return DISPLAY[ch]
+    base = ch.rsplit("_", 1)[0]
+    return DISPLAY.get(base, (ch, 1.0))
+
+
 def plot_channels(results: dict, path: str | Path, channels=("accel", "strut_force", "stroke",
-                  "ground_force"), title: str = "", t_max_s: float | None = None) -> Path:
-    """Overlay ``results`` ({label: Result}) channel by channel, one panel each."""
-    fig, axes = plt.subplots(len(channels), 1, figsize=(7.5, 2.1 * len(channels)), sharex=True)
-    for ax, ch in zip(axes, channels):
-        label, scale = DISPLAY.get(ch.split("_")[0] if ch not in DISPLAY else ch, (ch, 1.0))
-        for name, res in results.items():
-            if ch in res.channels:
-                ax.plot(res.time_s * 1e3, res.channels[ch] * scale, label=name, lw=1.2)
-        ax.set_ylabel(label, fontsize=8)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8, loc="best")
-    axes[-1].set_xlabel("time after touchdown [ms]")
+                  "ground_force"), title: str = "", t_max_s: float | None = None,
+                  zoom_s: float | None = None) -> Path:
+    """Overlay ``results`` ({label: Result}) channel by channel, one panel row each; with
+    ``zoom_s`` a left column shows the impact window 0..zoom_s beside the whole run."""
+    ncol = 2 if zoom_s else 1
+    fig, axes = plt.subplots(len(channels), ncol, figsize=(7.5 * (1 + 0.6 * (ncol - 1)),
+                             2.1 * len(channels)), sharex="col", squeeze=False)
+    for row, ch in zip(axes, channels):
+        label, scale = _label_scale(ch)
+        for ax in row:
+            for name, res in results.items():
+                if ch in res.channels:
+                    ax.plot(res.time_s * 1e3, res.channels[ch] * scale, label=name, lw=1.1)
+            ax.grid(alpha=0.3)
+        row[0].set_ylabel(label, fontsize=8)
+    axes[0][-1].legend(fontsize=8, loc="best")
+    for ax in axes[-1]:
+        ax.set_xlabel("time after touchdown [ms]")
+    if zoom_s:
+        axes[-1][0].set_xlim(0, zoom_s * 1e3)
+        axes[0][0].set_title(f"impact window (first {zoom_s * 1e3:.0f} ms)", fontsize=9)
+        axes[0][1].set_title("whole run", fontsize=9)
     if t_max_s:
-        axes[-1].set_xlim(0, t_max_s * 1e3)
+        axes[-1][-1].set_xlim(0, t_max_s * 1e3)
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()

@@ -115,7 +115,9 @@ def write_report(out_dir: str | Path, doc: dict, results: dict, *, title: str,
     out.mkdir(parents=True, exist_ok=True)
     channels = channels or [c for c in ("accel", "strut_force", "stroke", "ground_force")
                             if all(c in r.channels for r in results.values())]
-    plot_channels(results, out / "comparison.png", channels, title=title, t_max_s=t_max_s)
+    t_end = max(float(r.time_s[-1]) for r in results.values())
+    plot_channels(results, out / "comparison.png", channels, title=title, t_max_s=t_max_s,
+                  zoom_s=0.1 if t_end > 0.3 else None)
     lines = [f"# {title}", "", *table_markdown(doc), ""]
     if doc.get("reference_source"):
         lines += [f"Reference column: {doc['reference_source']} (measured values, used only as "
