@@ -28,12 +28,17 @@ def main(argv=None) -> int:
     ap.add_argument("--model", default="rigid")
     ap.add_argument("--smoke", action="store_true", help="short runs, few simulations (tests)")
     ap.add_argument("--out", default="out/rlv_table2")
+    ap.add_argument("--max-simulations", type=int, default=40)
+    ap.add_argument("--lowpass-hz", type=float, default=200.0,
+                    help="sensor low-pass applied to model accel and strut load before peaks "
+                         "(the paper does not state its filter; 200 Hz assumed); 0 = raw")
     args = ap.parse_args(argv)
     overrides = {"simulation.end_time_s": 0.08} if args.smoke else {}
     doc = calibrate_and_predict(HERE / "rlv_all_legs.toml",
                                 [HERE / "rlv_1_2_1.toml", HERE / "rlv_2_2.toml"],
                                 PARAMETERS, model=args.model, overrides=overrides,
-                                max_simulations=6 if args.smoke else 40)
+                                max_simulations=6 if args.smoke else args.max_simulations,
+                                lowpass_hz=args.lowpass_hz or None)
     path = write_calibration_report(args.out, doc)
     print(f"wrote {path}")
     return 0

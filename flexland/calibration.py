@@ -61,7 +61,8 @@ def _residuals(metrics: dict, reference: dict, keys) -> dict:
 
 def calibrate(case_source, parameters: list[Parameter], reference: dict, model: str = "rigid",
               overrides: dict | None = None, metric_keys=tuple(METRICS), starts: int = 2,
-              max_simulations: int = 60, progress: bool = True) -> CalibrationResult:
+              max_simulations: int = 60, progress: bool = True,
+              lowpass_hz: float | None = None) -> CalibrationResult:
     """Fit ``parameters`` so that the model's peaks match ``reference`` ({metric: value})."""
     keys = [k for k in metric_keys if reference.get(k)]
     if not keys:
@@ -73,7 +74,7 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
     def evaluate(values: dict) -> dict:
         count["n"] += 1
         case = load_case(case_source, {**base, **values})
-        return model_metrics(simulate(case, model=model))
+        return model_metrics(simulate(case, model=model), lowpass_hz)
 
     def fun(u):
         values = {p.key: p.from_unit(x) for p, x in zip(parameters, u)}
@@ -91,7 +92,8 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
 
     nominal_case = load_case(case_source, base)
     nominal_values = {p.key: _get(nominal_case, p.key) for p in parameters}
-    nominal = _residuals(model_metrics(simulate(nominal_case, model=model)), reference, keys)
+    nominal = _residuals(model_metrics(simulate(nominal_case, model=model), lowpass_hz),
+                         reference, keys)
     rng = np.random.default_rng(0)
     x0s = [np.array([p.to_unit(np.clip(nominal_values[p.key], p.lower, p.upper))
                      for p in parameters])]
@@ -117,11 +119,12 @@ def _get(case, dotted: str):
     return obj
 
 
-def predict(case_source, params: dict, model: str = "rigid", overrides: dict | None = None):
+def predict(case_source, params: dict, model: str = "rigid", overrides: dict | None = None,
+            lowpass_hz: float | None = None):
     """Run another condition with calibrated ``params`` (no refit): (metrics, Result)."""
     case = load_case(case_source, {**(overrides or {}), **params})
     result = simulate(case, model=model)
-    return model_metrics(result), result
+    return model_metrics(result, lowpass_hz), result
 
 
 def reference_of(case_source) -> dict:
@@ -136,13 +139,14 @@ def reference_of(case_source) -> dict:
 def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[Parameter],
                           model: str = "rigid", overrides: dict | None = None,
                           max_simulations: int = 40, starts: int = 1,
-                          progress: bool = True) -> dict:
+                          progress: bool = True, lowpass_hz: float | None = None) -> dict:
     """Fit ``parameters`` on one case's reference peaks, then run the other cases with the
     fitted values (no refit) and report their errors against their own references."""
     ref = reference_of(calibration_case)
     cal = calibrate(calibration_case, parameters, ref, model=model, overrides=overrides,
-                    starts=starts, max_simulations=max_simulations, progress=progress)
-    doc = {"model": model, "calibration_case": str(calibration_case),
+                    starts=starts, max_simulations=max_simulations, progress=progress,
+                    lowpass_hz=lowpass_hz)
+    doc = {"model": model, "calibration_case": str(calibration_case), "lowpass_hz": lowpass_hz,
            "parameters": [{"key": p.key, "lower": p.lower, "upper": p.upper,
                            "meaning": p.meaning, "fitted": cal.params[p.key]} for p in parameters],
            "calibration": {"reference": ref, "nominal_relative_error": cal.nominal_residuals,
@@ -153,8 +157,9 @@ def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[P
            "predictions": {}}
     for src in prediction_cases:
         pref = reference_of(src)
-        nominal = model_metrics(simulate(load_case(src, overrides or {}), model=model))
-        fitted, _ = predict(src, cal.params, model=model, overrides=overrides)
+        nominal = model_metrics(simulate(load_case(src, overrides or {}), model=model), lowpass_hz)
+        fitted, _ = predict(src, cal.params, model=model, overrides=overrides,
+                            lowpass_hz=lowpass_hz)
         doc["predictions"][str(src)] = {
             "reference": pref,
             "nominal": {k: nominal[k] for k in METRICS},

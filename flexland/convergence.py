@@ -23,25 +23,10 @@ import time
 
 import numpy as np
 
+from flexland.metrics import SENSOR_LOWPASS_HZ, lowpass  # noqa: F401  (re-exported)
+
 DEFAULT_COUNTS = (4, 8, 12, 16, 24)
 DEFAULT_TOLERANCE = 0.01
-SENSOR_LOWPASS_HZ = 200.0  # accelerometer / strain-gauge conditioning band of a drop test
-
-
-def lowpass(time_s, values, cutoff_hz: float = SENSOR_LOWPASS_HZ):
-    """Zero-phase Gaussian low-pass (-3 dB at ``cutoff_hz``, a positive kernel: no overshoot
-    on the steep touchdown rise, unlike a Butterworth) on a uniform resampling of (t, y);
-    returns the filtered samples at the original times. Used to compare peaks in the band a
-    drop test measures: at h = 1e-4 s the FFRF parts' modes above ~ 1/(20 h) are not
-    resolved and their spikes in the raw accel/strut-force samples are discretisation content."""
-    from scipy.ndimage import gaussian_filter1d
-
-    t = np.asarray(time_s, float)
-    dt = max(float(np.min(np.diff(t))) if t.size > 1 else 1.0, 1e-6)
-    tu = np.arange(t[0], t[-1] + 0.5 * dt, dt)
-    y = np.interp(tu, t, np.asarray(values, float))
-    sigma_s = np.sqrt(np.log(2.0)) / (2.0 * np.pi * cutoff_hz)
-    return np.interp(t, tu, gaussian_filter1d(y, sigma_s / dt, mode="nearest"))
 
 
 def lander_peaks(result, cutoff_hz: float | None = None) -> dict:

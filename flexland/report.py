@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.metrics import G0, peak
+from flexland.metrics import G0, lowpass, peak
 from flexland.plots import plot_channels
 from flexland.results import Result, write_json
 
@@ -16,11 +16,18 @@ METRICS = {  # comparison key -> (channel, scale SI->display, display unit, labe
 }
 
 
-def model_metrics(result: Result) -> dict:
-    """Table-2 metrics (leg No. 1 for landers) plus further channel peaks."""
+def model_metrics(result: Result, lowpass_hz: float | None = None) -> dict:
+    """Table-2 metrics (leg No. 1 for landers) plus further channel peaks; with
+    ``lowpass_hz`` the acceleration and strut load are first passed through the same sensor
+    low-pass a drop test applies (no-overshoot Gaussian, ``flexland.metrics.lowpass``)."""
     t = result.time_s
-    m = {"peak_accel_g": peak(t, result["accel"])[0] / G0,
-         "peak_strut_force_n": peak(t, result["strut_force"])[0],
+
+    def sig(name):
+        y = result[name]
+        return y if lowpass_hz is None else lowpass(t, y, lowpass_hz)
+
+    m = {"peak_accel_g": peak(t, sig("accel"))[0] / G0,
+         "peak_strut_force_n": peak(t, sig("strut_force"))[0],
          "max_stroke_m": peak(t, result["stroke"])[0]}
     if "ground_force" in result.channels:
         m["peak_ground_force_n"] = peak(t, result["ground_force"])[0]
@@ -144,8 +151,12 @@ def write_calibration_report(out_dir: str | Path, doc: dict) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "calibration.json", doc)
     cal = doc["calibration"]
+    lp = doc.get("lowpass_hz")
     lines = [f"# Calibrated on {Path(doc['calibration_case']).stem}, predicted the others "
-             f"({doc['model']} model)", "", "## Fitted parameters", "",
+             f"({doc['model']} model)", "",
+             (f"Model peaks of acceleration and strut load after a {lp:g} Hz sensor low-pass "
+              "(the same conditioning assumed for the test); stroke unfiltered." if lp else
+              "Model peaks from raw samples."), "", "## Fitted parameters", "",
              "| key | fitted | bounds | meaning |", "|---|---|---|---|"]
     for p in doc["parameters"]:
         lines.append(f"| `{p['key']}` | {p['fitted']:.4g} | {p['lower']:.3g} – {p['upper']:.3g} "
