@@ -49,11 +49,14 @@ def run_case(case_or_path, model: str = "rigid", overrides=(), out_dir: str | Pa
 
 
 def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid", "flexible"),
-                 progress: bool = True, extra_sections: list[str] = ()) -> dict:
+                 progress: bool = True, extra_sections: list[str] = (),
+                 mode_convergence: bool = False, lowpass_hz: float | None = None) -> dict:
     """Run ``models`` of one case, write report.md, comparison.png and comparison.json.
 
     The case's optional ``[reference]`` table (e.g. a paper's drop-test peaks) becomes the
-    labelled reference column; ``[limits]`` are checked. Returns the comparison document.
+    labelled reference column; ``[limits]`` are checked. ``lowpass_hz`` adds a second table
+    of peaks after that sensor low-pass; ``mode_convergence`` (flexible landers) adds the
+    CB mode-count convergence table. Returns the comparison document.
     """
     import sys
 
@@ -80,10 +83,33 @@ def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid
     if "rigid" in timing and "flexible" in timing and timing["rigid"]:
         extra["flexible_over_rigid_wall_ratio"] = timing["flexible"] / timing["rigid"]
     doc = report.build_comparison(case.name, metrics, ref, extra)
+    sections = list(extra_sections)
+    if lowpass_hz:
+        filtered = {m: report.model_metrics(r, lowpass_hz) for m, r in results.items()}
+        extra[f"models_lowpass_{lowpass_hz:g}hz"] = filtered
+        sub = report.build_comparison(case.name, filtered, ref)
+        sections.append(f"## Peaks after a {lowpass_hz:g} Hz sensor low-pass\n\n"
+                        "Acceleration and strut load through the no-overshoot Gaussian low-pass "
+                        "a drop-test channel applies (the paper does not state its filter); "
+                        "stroke unfiltered.\n\n" + "\n".join(report.table_markdown(sub))
+                        + ("\n\nIn this band: " + report.verdict(filtered)
+                           if report.verdict(filtered) else ""))
+    if mode_convergence and "flexible" in models and case.system == "rlv_lander":
+        from flexland import convergence
+
+        if progress:
+            print(f"[compare] {case.name}: mode-count convergence ...", file=sys.stderr, flush=True)
+        rows = convergence.mode_convergence(case)
+        extra["mode_convergence"] = rows
+        chosen = convergence.choose_mode_count(rows)
+        sections.append("## Craig-Bampton mode-count convergence (flexible)\n\n"
+                        + convergence.format_table(rows)
+                        + f"\n\nSmallest count whose change to the next is < 1 % for both "
+                          f"peaks: {chosen} modes per part (case uses {case.leg.n_modes}).")
     notes = [f"{m}: wall time {t:.2f} s" for m, t in timing.items()]
     if ref and ref.get("note"):
         notes.append(ref["note"])
     limits = case.limits.as_dict() if getattr(case, "limits", None) is not None else None
     report.write_report(out_dir, doc, results, title=f"{case.name}: rigid vs flexible",
-                        limits=limits, notes=notes, sections=list(extra_sections))
+                        limits=limits, notes=notes, sections=sections)
     return doc

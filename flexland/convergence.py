@@ -58,13 +58,13 @@ def with_mode_count(case, n_modes: int):
 
 def mode_convergence(case, counts=DEFAULT_COUNTS, overrides=()) -> list[dict]:
     """One flexible run per mode count -> rows with peaks and relative change to the next."""
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.engine.base import simulate
 
     case = _as_case(case, overrides)
     rows = []
     for n in [c for c in counts if c <= case.leg.reduction_modes]:
         t0 = time.perf_counter()
-        r = simulate_lander(with_mode_count(case, n), model="flexible")
+        r = simulate(with_mode_count(case, n), model="flexible")
         rows.append({"n_modes": int(n),
                      "peak_strut_force_n": float(np.max(r.channels["strut_force_1"])),
                      "peak_accel_m_s2": float(np.max(r.channels["accel"])),
