@@ -51,3 +51,25 @@ def test_diverging_run_exit_code_and_message(tmp_path, repo):
     assert r.returncode == 3
     assert "diverged" in r.stderr and "t = " in r.stderr and "Traceback" not in r.stderr
     assert not (out / "result.csv").exists()
+
+
+def test_compare_writes_contract(tmp_path, repo):
+    """`flexland compare`: comparison.json per DESIGN.md, report and figure, both models run."""
+    out = tmp_path / "cmp"
+    part = repo / "tests/data/short_strut.toml"
+    r = flexland("compare", str(repo / "cases/drop_rig.toml"), "--set",
+                 f'structure.part="{part}"', "--set", "structure.n_modes=4", "--set",
+                 "simulation.end_time_s=0.1", "--out", str(out))
+    assert r.returncode == 0, r.stderr[-2000:]
+    doc = json.loads((out / "comparison.json").read_text())
+    assert doc["case"] == "drop_rig" and doc["reference"] is None
+    for model in ("rigid", "flexible"):
+        m = doc["models"][model]
+        assert {"peak_accel_g", "peak_strut_force_n", "max_stroke_m"} <= set(m)
+        # physics: both models absorb the same drop, so peaks agree to within tens of percent
+        assert 2.5 < m["peak_accel_g"] < 6.0
+    rigid, flex = doc["models"]["rigid"], doc["models"]["flexible"]
+    assert abs(flex["max_stroke_m"] / rigid["max_stroke_m"] - 1) < 0.05
+    text = (out / "report.md").read_text()
+    assert "| Peak vertical acceleration [g] |" in text and "Verdict" in text
+    assert (out / "comparison.png").stat().st_size > 20_000
