@@ -134,6 +134,46 @@ class Touchdown:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Sea:
+    """Seed 000 §4 sea landing (off by default: a land case is unchanged). The ground becomes
+    the barge deck z = h(t) + theta(t) x (heave h, pitch theta about +y, the axis normal to
+    leg 1's plane), from the paper's shaping filters (eqs 12-13, sea state 5) at
+    ``deck_phase_s`` into the stationary history of seed ``deck_seed``; a constant crosswind
+    force + moment (eq 18) acts on the rocket body."""
+
+    enabled: bool = quantity(False)
+    deck_seed: int = quantity(0, ge=0, lt=2**63, doc="white-noise seed of the deck history")
+    deck_phase_s: float = quantity(300.0, ge=0, le=7200, doc="touchdown time into the stationary "
+                                   "deck history (after the filters' warm-up)")
+    deck_heave_scale: float = quantity(1.0, ge=0, le=10, doc="multiplies the heave history (0: no heave)")
+    deck_pitch_scale: float = quantity(1.0, ge=0, le=10, doc="multiplies the pitch history (0: no pitch)")
+    heave_velocity_m_s: float = quantity(0.0, gt=-5, lt=5, doc="constant upward deck velocity added "
+                                         "to the heave (tests, what-if)")
+    fit_degree: int = quantity(5, ge=1, le=8, doc="polynomial degree of h(t), theta(t) over the run")
+    wind_speed_m_s: float = quantity(10.0, ge=0, lt=60, doc="crosswind speed (10 m/s: level 5)")
+    wind_direction_deg: float = quantity(0.0, ge=-360, le=360, doc="azimuth the wind blows "
+                                         "towards, from +x (leg 1) towards +y (leg 2)")
+    air_density_kg_m3: float = quantity(1.225, gt=0, lt=2)
+    force_coefficient: float = quantity(11.0, ge=0, lt=100, doc="C_F on reference_area_m2")
+    moment_coefficient: float = quantity(11.0, gt=-100, lt=100, doc="C_m about the body CG, "
+                                         "positive tilting the nose downwind")
+    reference_area_m2: float = quantity(3.1416, gt=0, lt=1000, doc="S: body cross-section")
+    reference_length_m: float = quantity(2.0, gt=0, lt=100, doc="L: body diameter")
+
+    def validate(self) -> str | None:
+        if not self.enabled and (self.heave_velocity_m_s != 0.0):
+            return (f"key 'sea.heave_velocity_m_s' = {self.heave_velocity_m_s!r}: "
+                    "expected sea.enabled = true")
+        return None
+
+    def wind_params(self):
+        from flexland.physics.environment import WindParams
+
+        return WindParams(self.air_density_kg_m3, self.wind_speed_m_s, self.force_coefficient,
+                          self.moment_coefficient, self.reference_area_m2, self.reference_length_m)
+
+
+@dataclass(frozen=True, kw_only=True)
 class LanderCase:
     system: str = quantity(choices=("rlv_lander",))
     vehicle: Vehicle = None  # type: ignore[assignment]
@@ -143,6 +183,7 @@ class LanderCase:
     friction: Friction = None  # type: ignore[assignment]
     touchdown: Touchdown = section(Touchdown)
     simulation: Simulation = section(Simulation)
+    sea: Sea = section(Sea)
     reference: Reference | None = None
     limits: Limits = field(default_factory=lambda: Limits(peak_accel_g=4.0,
                                                           peak_strut_force_n=1.8e5,
@@ -197,9 +238,10 @@ def _rotation(axis, angle_rad) -> np.ndarray:
     return np.eye(3) + np.sin(angle_rad) * k + (1 - np.cos(angle_rad)) * k @ k
 
 
-def vehicle_pose(case: LanderCase) -> tuple[np.ndarray, np.ndarray]:
+def vehicle_pose(case: LanderCase, deck_pitch_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Rotation R and translation t (world = R @ vehicle + t) at touchdown: the lowest
-    footpad sole point (pad centre) at z = 0."""
+    footpad sole point (pad centre) on the ground z = 0, or on a deck z = theta x pitched by
+    ``deck_pitch_rad`` about +y (the tilt is in world axes, gravity vertical)."""
     td = case.touchdown
     if td.landing_form == "1-2-1":
         axis = np.array([0.0, 1.0, 0.0])  # +rotation about +y lowers leg 1 (+x)
@@ -209,7 +251,7 @@ def vehicle_pose(case: LanderCase) -> tuple[np.ndarray, np.ndarray]:
         axis = np.array([0.0, 1.0, 0.0])
     rot = _rotation(axis, np.radians(td.pitch_deg))
     soles = np.array([rot @ sole for sole in pad_sole_points_vehicle(case)])
-    t = np.array([0.0, 0.0, -soles[:, 2].min()])
+    t = np.array([0.0, 0.0, -(soles[:, 2] - deck_pitch_rad * soles[:, 0]).min()])
     return rot, t
 
 
@@ -274,6 +316,9 @@ CHANNEL_UNITS = {
     "vehicle_horizontal_displacement": "m",  # |CG horizontal displacement|
     "vehicle_tilt": "rad",  # angle of the rocket axis from the vertical
     "stability_margin": "m",  # Sec. 4.3: body CG projection to the nearest pad-to-pad line
+    #                           (horizontal projections of CG and pads, i.e. along gravity)
+    "deck_heave": "m",  # sea: deck heave h(t) - h(0) at the pitch axis (x = 0)
+    "deck_pitch": "rad",  # sea: deck pitch theta(t), z_deck = h + theta x
     "energy_kinetic": "J",
     "energy_potential": "J",  # gravity + gas + end stops + ground elastic
     "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction (+ modal damping)

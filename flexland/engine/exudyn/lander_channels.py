@@ -26,7 +26,7 @@ def leg_states(mbs, sens, i: int, extended_length_m: float) -> dict:
     length_t = np.einsum("ij,ij->i", d, vrel) / length
     return {"t": t, "stroke": extended_length_m - length, "stroke_rate": -length_t,
             "gap": cd[:, 2], "gap_rate": cv[:, 2], "slide_velocity": cv[:, :2],
-            "slide_displacement": cd[:, :2]}
+            "slide_displacement": cd[:, :2], "disp": cd, "vel": cv}
 
 
 def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
@@ -34,6 +34,7 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     g = case.touchdown.gravity_m_s2
     chans: dict = {}
     power = 0.0
+    deck_power = 0.0
     potential = 0.0
     t = None
     pads_xy = []
@@ -44,7 +45,13 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         s, sd = st["stroke"], st["stroke_rate"]
         runner.check_finite(f"stroke_{i + 1}", t, s, case.buffer.air_height_m,
                             "likely cause: the buffer crushed its gas column (stroke beyond H0)")
-        pen, pen_rate = -st["gap"], -st["gap_rate"]
+        if "deck" in handles:  # moving deck: penetration relative to z = h(t) + theta(t) x
+            from flexland.engine.exudyn.sea_deck import deck_penetration
+
+            pen, pen_rate = deck_penetration(st["disp"], st["vel"], t, leg["layout"]["sole"][0],
+                                             handles["deck"])
+        else:
+            pen, pen_rate = -st["gap"], -st["gap_rate"]
         normal = contact.impact_force_n(pen, pen_rate, gp)
         speed = np.linalg.norm(st["slide_velocity"], axis=1)
         mu = np.abs(friction.friction_coefficient(speed, fp))
@@ -56,6 +63,10 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         chans[f"friction_force_{n}"] = mu * normal
         potential = potential + (oleo.air_spring_energy_j(s, bp) + oleo.end_stop_energy_j(s, bp)
                                  + contact.impact_elastic_energy_j(pen, gp))
+        if "deck" in handles:  # work of the moving deck on the pad: N (h' + theta' x)
+            x_pad = leg["layout"]["sole"][0] + st["disp"][:, 0]
+            deck_power = deck_power + normal * (handles["deck"].heave_rate_m_s(t)
+                                                + handles["deck"].pitch_rate_rad_s(t) * x_pad)
         power = power + (oleo.buffer_dissipated_power_w(sd, bp)
                          + (normal - contact.impact_elastic_force_n(pen, gp)) * pen_rate
                          + mu * normal * speed)
@@ -102,8 +113,14 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
     pads = np.stack(pads_xy, axis=1)  # (k, 4, 2), legs in order around the footprint
     chans["stability_margin"] = np.array([stability_margin_m(cg, pp)[-1]
                                           for cg, pp in zip(rocket_pos[:, :2], pads)])
+    if "deck" in handles:
+        potential = potential + sea_potential_j(handles, rocket_pos, rmat)
+        chans["deck_heave"] = handles["deck"].heave_m(t)
+        chans["deck_pitch"] = handles["deck"].pitch_rad(t)
     dissipated = _cumtrapz(power, t)
     total = kinetic + potential + dissipated
+    if "deck" in handles:  # the deck's work enters the system: balance E - W_deck = const
+        total = total - _cumtrapz(deck_power, t)
     chans["energy_kinetic"] = kinetic
     chans["energy_potential"] = potential
     chans["energy_dissipated"] = dissipated
@@ -112,3 +129,14 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         chans["energy_strain"] = strain
         chans["energy_flexible_kinetic"] = flex_kinetic
     return t, {k: chans[k] for k in sysdef.CHANNEL_UNITS if k in chans}
+
+
+def sea_potential_j(handles, rocket_pos, rmat) -> np.ndarray:
+    """Potential of the constant wind force (at the body CG) and torque: -F.(p - p0) - M.phi,
+    phi the small rotation vector of the body relative to touchdown (skew part of R R0^T)."""
+    w = handles["wind"]
+    r = rmat.reshape(-1, 3, 3)
+    rel = r @ r[0].T
+    phi = 0.5 * np.stack([rel[:, 2, 1] - rel[:, 1, 2], rel[:, 0, 2] - rel[:, 2, 0],
+                          rel[:, 1, 0] - rel[:, 0, 1]], axis=1)
+    return -(rocket_pos - rocket_pos[0]) @ w["force_n"] - phi @ w["torque_n_m"]

@@ -143,7 +143,14 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
     td = case.touchdown
     gravity = np.array([0.0, 0.0, -td.gravity_m_s2])
     velocity = np.array([td.horizontal_velocity_m_s, 0.0, -td.vertical_velocity_m_s])
-    rot, trans = sysdef.vehicle_pose(case)
+    deck = None
+    if case.sea.enabled:  # seed 000 §4: moving deck + crosswind (flexland.engine.exudyn.sea_deck)
+        from flexland.engine.exudyn import sea_deck
+
+        deck = sea_deck.fit_deck(case.sea, case.simulation.end_time_s)
+        rot, trans = sysdef.vehicle_pose(case, deck.pitch_rad(0.0))
+    else:
+        rot, trans = sysdef.vehicle_pose(case)
     bp, gp, fp = case.buffer.params(), case.ground.params(), case.friction.params()
     path = case.simulation.force_path
     keep: list = []
@@ -180,9 +187,17 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
                                  position=[], show=False)
         buf = add_buffer(mbs, mk["strut"]["buffer"], mk["piston"]["pad"],
                          lay["extended_length_m"], bp, path, keep)
-        con = add_ground_contact(mbs, ground, lay["sole"], mk["footpad"]["sole"], gp, fp, path, keep)
+        if deck is None:
+            con = add_ground_contact(mbs, ground, lay["sole"], mk["footpad"]["sole"], gp, fp, path, keep)
+        else:
+            con = sea_deck.add_deck_contact(mbs, ground, lay["sole"], mk["footpad"]["sole"], deck,
+                                            gp, fp, path, keep)
         legs.append({"parts": parts, "buffer": buf, "contact": con, "layout": lay})
-    return sc, mbs, {"rocket": rocket, "legs": legs, "keep": keep, "ground": ground}
+    handles = {"rocket": rocket, "legs": legs, "keep": keep, "ground": ground}
+    if deck is not None:
+        handles["deck"] = deck
+        handles["wind"] = sea_deck.add_wind(mbs, rocket.body, case.sea)
+    return sc, mbs, handles
 
 
 def _sensor(mbs, store, key, **kw):
@@ -270,6 +285,17 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
             "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
             "solver": case.simulation.solver, "body_mass_kg": handles["rocket"].mass_kg,
             "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
+    if "deck" in handles:
+        d = handles["deck"]
+        meta["sea"] = {"deck_fit_residual_heave_m": d.residual_heave_m,
+                       "deck_fit_residual_pitch_rad": d.residual_pitch_rad,
+                       "deck_fit_relative_residual": d.relative_residual(),
+                       "deck_fit_max_residual_heave_m": d.max_residual_heave_m,
+                       "deck_heave_rate_0_m_s": float(d.heave_rate_m_s(0.0)),
+                       "deck_pitch_0_rad": float(d.pitch_rad(0.0)),
+                       "deck_pitch_rate_0_rad_s": float(d.pitch_rate_rad_s(0.0)),
+                       "wind_force_n": [float(v) for v in handles["wind"]["force_n"]],
+                       "wind_torque_n_m": [float(v) for v in handles["wind"]["torque_n_m"]]}
     if model == "flexible":
         meta["n_modes"] = case.leg.n_modes
         meta["part_masses_kg"] = {k: p.mass_kg for k, p in handles["legs"][0]["parts"].items()}
