@@ -75,6 +75,8 @@ def main(argv=None) -> int:
     ap.add_argument("--smoke", action="store_true", help="short mode (CI): every benchmark runs")
     ap.add_argument("--out", required=True)
     ap.add_argument("--only", action="append", help="substring of benchmark module names")
+    ap.add_argument("--smoke-for", action="append", default=[],
+                    help="in a full run, run benchmarks matching this substring in smoke mode")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -87,7 +89,11 @@ def main(argv=None) -> int:
         try:
             module = importlib.import_module(f"benchmarks.{name}")
             kwargs = {"out_dir": out} if "out_dir" in inspect.signature(module.run).parameters else {}
-            figures = module.run(args.smoke, **kwargs)
+            smoke = args.smoke or any(s in name for s in args.smoke_for)
+            figures = module.run(smoke, **kwargs)
+            if smoke and not args.smoke:
+                for f in figures:
+                    f["mode"] = "smoke"
         except Exception as exc:  # a broken benchmark is a failure of the suite, not a crash
             doc["failures"].append(f"{name}: {type(exc).__name__}: {exc}")
             traceback.print_exc()
