@@ -9,16 +9,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchmarks.figures import fig as _fig
 from flexland.validation import scenarios as S
 from flexland.validation.diagnose import diagnose
 
 
 def fig(name, value, unit, definition, target=None, kind="accuracy", limit=None):
-    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target,
-         "kind": kind}
-    if limit:
-        d["limit"] = limit
-    return d
+    return _fig(name, value, unit, definition, target, kind, limit)
 
 
 def _scenarios(seeds) -> list:

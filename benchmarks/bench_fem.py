@@ -2,6 +2,8 @@
 full transient, FE vs CalculiX. ``run(smoke, out_dir=None) -> list[dict]``."""
 from __future__ import annotations
 
+from benchmarks.figures import fig  # noqa: E402
+
 import logging
 import os
 import tempfile
@@ -30,12 +32,6 @@ CB_MODES = 8
 logging.getLogger("skfem").setLevel(logging.WARNING)
 
 
-def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
-    d = {"name": name, "value": None if value is None else float(value), "unit": unit,
-         "definition": definition, "target": target, "kind": kind}
-    if limit:
-        d["limit"] = limit
-    return d
 
 
 def _smoke_tube():

@@ -10,6 +10,8 @@ variant replaces the bar by one rigid body with the same mass, centre of mass an
 Timings are the best of a few interleaved repeats (the machine is shared)."""
 from __future__ import annotations
 
+from benchmarks.figures import fig  # noqa: E402
+
 import numpy as np
 
 from flexland.engine.exudyn._fem_testing import BeamSpec, full_static_rbe2, make_beam_body
@@ -21,11 +23,6 @@ from flexland.engine.exudyn.ffrf_testmodels import (DropSetup, build_cantilever,
 STEP_S = 1e-4
 
 
-def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
-    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target, "kind": kind}
-    if limit:
-        d["limit"] = limit
-    return d
 
 
 def _keep_best(best: dict, label: str, r: dict) -> None:

@@ -13,17 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.figures import fig
 from flexland.case import load_case
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "rlv_all_legs.toml"
 
 
-def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
-    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target,
-         "kind": kind}
-    if limit:
-        d["limit"] = limit
-    return d
 
 
 def _timed_run(case, model):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+from benchmarks.figures import fig
 from flexland.api import impact_energy_j, load_case, simulate
 from flexland.metrics import peak
 from flexland.systems.drop_rig_reference import solve_reference
@@ -22,12 +23,6 @@ def _timed(fn, repeats: int):
     return best, out
 
 
-def fig(name, value, unit, definition, target=None, kind="speed", limit=None):
-    d = {"name": name, "value": value, "unit": unit, "definition": definition, "target": target,
-         "kind": kind}
-    if limit:
-        d["limit"] = limit
-    return d
 
 
 def run(smoke: bool) -> list[dict]:
