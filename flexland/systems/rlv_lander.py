@@ -143,13 +143,13 @@ class Sea:
 
     enabled: bool = quantity(False)
     deck_seed: int = quantity(0, ge=0, lt=2**63, doc="white-noise seed of the deck history")
-    deck_phase_s: float = quantity(300.0, ge=0, le=7200, doc="touchdown time into the stationary "
+    deck_phase_s: float = quantity(300.0, ge=0, le=3600, doc="touchdown time into the stationary "
                                    "deck history (after the filters' warm-up)")
     deck_heave_scale: float = quantity(1.0, ge=0, le=10, doc="multiplies the heave history (0: no heave)")
     deck_pitch_scale: float = quantity(1.0, ge=0, le=10, doc="multiplies the pitch history (0: no pitch)")
     heave_velocity_m_s: float = quantity(0.0, gt=-5, lt=5, doc="constant upward deck velocity added "
                                          "to the heave (tests, what-if)")
-    fit_degree: int = quantity(5, ge=1, le=8, doc="polynomial degree of h(t), theta(t) over the run")
+    fit_degree: int = quantity(8, ge=1, le=10, doc="polynomial degree of h(t), theta(t) over the run")
     wind_speed_m_s: float = quantity(10.0, ge=0, lt=60, doc="crosswind speed (10 m/s: level 5)")
     wind_direction_deg: float = quantity(0.0, ge=-360, le=360, doc="azimuth the wind blows "
                                          "towards, from +x (leg 1) towards +y (leg 2)")
@@ -202,6 +202,9 @@ class LanderCase:
         if self.simulation.output_step_s < self.simulation.step_s:
             return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
                     f"expected >= simulation.step_s ({self.simulation.step_s!r})")
+        if self.sea.enabled and self.simulation.end_time_s > 5.0:
+            return (f"key 'simulation.end_time_s' = {self.simulation.end_time_s!r}: expected <= 5 "
+                    "with sea.enabled (the deck is a polynomial fit over the run)")
         geo = leg_plane_geometry(self)
         if geo["pad_joint_z_m"] - self.leg.footpad_height_m >= -0.05:
             return (f"key 'leg.strut_length_m' = {self.leg.strut_length_m!r}: the footpad sole "
@@ -319,6 +322,7 @@ CHANNEL_UNITS = {
     #                           (horizontal projections of CG and pads, i.e. along gravity)
     "deck_heave": "m",  # sea: deck heave h(t) - h(0) at the pitch axis (x = 0)
     "deck_pitch": "rad",  # sea: deck pitch theta(t), z_deck = h + theta x
+    "vehicle_downwind_displacement": "m",  # sea: body CG displacement along the wind azimuth
     "energy_kinetic": "J",
     "energy_potential": "J",  # gravity + gas + end stops + ground elastic
     "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction (+ modal damping)

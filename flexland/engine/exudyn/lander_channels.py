@@ -117,6 +117,7 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         potential = potential + sea_potential_j(handles, rocket_pos, rmat)
         chans["deck_heave"] = handles["deck"].heave_m(t)
         chans["deck_pitch"] = handles["deck"].pitch_rad(t)
+        chans["vehicle_downwind_displacement"] = (rocket_pos - rocket_pos[0]) @ handles["wind"]["direction"]
     dissipated = _cumtrapz(power, t)
     total = kinetic + potential + dissipated
     if "deck" in handles:  # the deck's work enters the system: balance E - W_deck = const

@@ -27,6 +27,11 @@ from flexland.physics.environment import deck_motion, wind_load
 DECK_DT_S = 0.02          # deck history sampling: 1/300 of the shortest barge period (~10 s)
 DECK_WARMUP_S = 600.0     # filter warm-up before the stationary history starts
 FIT_MARGIN_S = 0.1        # the fit window extends past the end time (adaptive steps)
+MAX_PHASE_S = 3600.0      # touchdown instants 0..1 h into the stationary history
+MAX_WINDOW_S = 5.0        # the polynomial represents at most 5 s of deck motion
+# Always generate the same history length: environment.deck_motion draws its noise as one
+# (2, n) array, so the pitch noise (row 2) would change with the duration asked for.
+DECK_HISTORY_S = MAX_PHASE_S + MAX_WINDOW_S + FIT_MARGIN_S + 1.0
 SPEED_EPS_M_S = 1e-9      # as lander_forces: guards 0/0 in the friction direction
 
 
@@ -37,9 +42,10 @@ class DeckFit:
     ``max_residual_*`` the largest deviation.
 
     The residual is not fitting error in the usual sense: eq 12's heave filter falls off only
-    as 0.354/w^2, so unit white noise leaves a millimetre-level rough part (RMS ~0.05 %,
-    max ~0.13 % of the 1.70 m heave RMS, above ~10 rad/s) that no smooth curve follows; the
-    pitch filter (~w^-3) leaves ~1e-5. A 5.2 t rocket on a barge would not feel it."""
+    as 0.354/w^2, so unit white noise leaves a millimetre-level rough part (components above
+    ~10 rad/s) that no smooth curve follows: with the default degree 8 over 1 s the RMS
+    residual is 0.06 % of the 1.70 m heave RMS (median; 90th percentile 0.10 %, max 0.13 %
+    over 125 windows), the pitch residual ~1e-5 of its RMS (its filter falls as w^-3)."""
 
     heave_coeffs: tuple
     pitch_coeffs: tuple
@@ -85,9 +91,11 @@ def fit_deck(sea, duration_s: float) -> DeckFit:
     """Generate the deck history of ``sea`` (rlv_lander.Sea) and fit the run window
     [deck_phase_s, deck_phase_s + duration_s + FIT_MARGIN_S]."""
     window = duration_s + FIT_MARGIN_S
-    total = sea.deck_phase_s + window + 2 * DECK_DT_S
-    t, heave, pitch = deck_motion(total, DECK_DT_S, sea.deck_seed, DECK_WARMUP_S)
-    i0 = int(np.floor(sea.deck_phase_s / DECK_DT_S))
+    if sea.deck_phase_s > MAX_PHASE_S or duration_s > MAX_WINDOW_S:
+        raise ValueError(f"deck window {sea.deck_phase_s} + {duration_s} s beyond the history")
+    t, heave, pitch = deck_motion(DECK_HISTORY_S, DECK_DT_S, sea.deck_seed, DECK_WARMUP_S)
+    # the fit also covers FIT_MARGIN_S before touchdown, so h'(0) is not an end-point value
+    i0 = max(int(np.floor((sea.deck_phase_s - FIT_MARGIN_S) / DECK_DT_S)), 0)
     i1 = int(np.ceil((sea.deck_phase_s + window) / DECK_DT_S)) + 1
     tw = t[i0:i1] - sea.deck_phase_s
     out = {}
@@ -185,4 +193,6 @@ def add_wind(mbs, rocket_body: int, sea) -> dict:
                                     bodyFixed=False))
     mbs.AddLoad(eii.LoadTorqueVector(markerNumber=marker, loadVector=list(torque),
                                      bodyFixed=False))
-    return {"force_n": force, "torque_n_m": torque}
+    az = np.radians(sea.wind_direction_deg)
+    return {"force_n": force, "torque_n_m": torque,
+            "direction": np.array([np.cos(az), np.sin(az), 0.0])}
