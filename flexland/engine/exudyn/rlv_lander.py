@@ -272,6 +272,12 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
     settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     if model == "flexible":
         configure_flexible_solver(settings)
+    elif case.sea.enabled:
+        # sea: hard deck impacts (deck rising ~2 sigma, deck pitch beyond the rocket's tilt)
+        # made 2 of 80 rigid MC samples fail Newton at h = 1e-4 s; both converge at 5e-5 s.
+        # The step halves only where Newton fails (so samples that converge are unchanged)
+        settings.timeIntegration.adaptiveStep = True
+        settings.timeIntegration.minimumStepSize = 1e-7
     info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
     from flexland.engine.exudyn.lander_channels import channels_from_sensors
 
