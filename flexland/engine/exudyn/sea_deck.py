@@ -1,7 +1,10 @@
 """Sea landing of seed 000 §4 for the lander engine: moving-deck contact and crosswind.
 
 The deck (heave h, pitch theta about +y, the axis normal to leg 1's plane: the rocket's tilt
-direction in 1-2-1) is z_deck(x, t) = h(t) + theta(t) x. Its history comes from the paper's
+direction in 1-2-1) is z_deck(x, t) = h(t) + theta(t) x: theta > 0 raises the deck under
+leg 1, so the tilt relative to the deck at touchdown is pitch_deg + theta (theta < -pitch_deg:
+leg 3 touches first). The filters' output is zero-mean Gaussian, so the sign convention does
+not change the statistics. Its history comes from the paper's
 shaping filters (:func:`flexland.physics.environment.deck_motion`, sampled at
 ``DECK_DT_S``, so seed and phase alone define it); the barge periods are >= 10 s, so over a
 landing of < 1 s the history is smooth and is represented by a low-order polynomial in t
