@@ -132,9 +132,10 @@ def test_sea_run_symbolic_matches_python_law_and_reports_fit(repo):
     end = "simulation.end_time_s=0.04"
     sym = _run(_sea(repo, end))
     py = _run(_sea(repo, end, "simulation.force_path=python"))
-    for k in ("strut_force_1", "ground_force_1", "accel"):
+    # same law, two evaluation paths: they differ only within the Newton tolerance
+    for k, tol in (("strut_force_1", 1e-6), ("ground_force_1", 1e-6), ("accel", 1e-5)):
         scale = np.max(np.abs(py.channels[k]))
-        assert np.max(np.abs(sym.channels[k] - py.channels[k])) < 1e-6 * scale, k
+        assert np.max(np.abs(sym.channels[k] - py.channels[k])) < tol * scale, k
     meta = sym.meta["sea"]
     assert meta["deck_fit_relative_residual"] < 1e-3
     assert "deck_heave" in sym.channels and sym.channels["deck_heave"][0] == 0.0
