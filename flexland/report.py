@@ -91,13 +91,16 @@ def table_markdown(doc: dict) -> list[str]:
 
 def limit_lines(models: dict, limits: dict) -> list[str]:
     """``limits``: {metric key: max allowed SI value}."""
+    shown = {"peak_accel_g": (1.0, "g"), "peak_strut_force_n": (1e-3, "kN"),
+             "max_stroke_m": (1e3, "mm")}
     lines = []
     for key, lim in limits.items():
-        _, scale, unit, label = METRICS[key]
+        label = METRICS[key][3]
+        scale, unit = shown[key]
         for n, m in models.items():
             ok = m[key] <= lim
-            lines.append(f"- {label} ({n}): {_fmt(key, m[key])} {unit} vs limit "
-                         f"{_fmt(key, lim)} {unit}: {'OK' if ok else 'EXCEEDED'}")
+            lines.append(f"- {label} ({n}): {m[key] * scale:.4g} {unit} vs limit "
+                         f"{lim * scale:.4g} {unit}: {'OK' if ok else 'EXCEEDED'}")
     return lines
 
 
