@@ -56,19 +56,18 @@ def add_buffer(mbs, marker_strut, marker_piston, extended_length_m: float,
         visualization=eii.VObjectConnectorSpringDamper(show=False)))
 
 
-def add_ground_contact(mbs, ground_body, sole_point_m, marker_pad,
-                       gp: contact.ContactParams, fp: friction.FrictionParams, path: str,
-                       keep: list):
-    """Contact between the footpad sole marker and its ground point (x, y of the sole at
-    touchdown, z = 0)."""
+def add_sole_force(mbs, ground_body, sole_point_m, marker_pad, law, path: str, keep: list):
+    """Cartesian connector between the footpad sole marker and its ground point (x, y of the
+    sole at touchdown, z = 0) carrying ``law(displacement, velocity, t, xp) -> force 3-vector``,
+    compiled symbolic (default) or the Python reference path."""
     m_ground = mbs.AddMarker(eii.MarkerBodyPosition(
         bodyNumber=ground_body, localPosition=[float(sole_point_m[0]), float(sole_point_m[1]), 0.0]))
     if path == "python":
         def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            return [float(v) for v in contact_force_vector(displacement, velocity, gp, fp)]
+            return [float(v) for v in law(np.asarray(displacement), np.asarray(velocity), t, np)]
     else:
         def uf_sym(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            return contact_force_vector(displacement, velocity, gp, fp, SYM)
+            return law(displacement, velocity, t, SYM)
 
         from exudyn.advancedUtilities import CreateSymbolicUserFunction
         uf = CreateSymbolicUserFunction(mbs, uf_sym, "springForceUserFunction",
@@ -78,3 +77,11 @@ def add_ground_contact(mbs, ground_body, sole_point_m, marker_pad,
         markerNumbers=[m_ground, marker_pad], stiffness=[0.0] * 3, damping=[0.0] * 3,
         springForceUserFunction=uf,
         visualization=eii.VObjectConnectorCartesianSpringDamper(show=False)))
+
+
+def add_ground_contact(mbs, ground_body, sole_point_m, marker_pad,
+                       gp: contact.ContactParams, fp: friction.FrictionParams, path: str,
+                       keep: list):
+    """Contact (eq 6) with friction (eq 7) between the footpad sole and the fixed floor."""
+    return add_sole_force(mbs, ground_body, sole_point_m, marker_pad,
+                          lambda d, v, t, xp: contact_force_vector(d, v, gp, fp, xp), path, keep)

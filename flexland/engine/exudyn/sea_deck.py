@@ -160,30 +160,12 @@ def wind_vectors(sea) -> tuple[np.ndarray, np.ndarray]:
 def add_deck_contact(mbs, ground_body, sole_point_m, marker_pad, deck: DeckFit,
                      gp, fp, path: str, keep: list):
     """As lander_forces.add_ground_contact, on the moving deck."""
-    import exudyn.itemInterface as eii
+    from flexland.engine.exudyn.lander_forces import add_sole_force
 
     x0 = float(sole_point_m[0])
-    m_ground = mbs.AddMarker(eii.MarkerBodyPosition(
-        bodyNumber=ground_body, localPosition=[x0, float(sole_point_m[1]), 0.0]))
-    if path == "python":
-        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            return [float(v) for v in deck_contact_force_vector(
-                np.asarray(displacement), np.asarray(velocity), t, x0, deck, gp, fp)]
-    else:
-        from exudyn.advancedUtilities import CreateSymbolicUserFunction
-
-        from flexland.engine.exudyn.symbolic_ops import SYM
-
-        def uf_sym(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            return deck_contact_force_vector(displacement, velocity, t, x0, deck, gp, fp, SYM)
-
-        uf = CreateSymbolicUserFunction(mbs, uf_sym, "springForceUserFunction",
-                                        itemTypeName="ObjectConnectorCartesianSpringDamper")
-        keep.append(uf)
-    return mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
-        markerNumbers=[m_ground, marker_pad], stiffness=[0.0] * 3, damping=[0.0] * 3,
-        springForceUserFunction=uf,
-        visualization=eii.VObjectConnectorCartesianSpringDamper(show=False)))
+    return add_sole_force(
+        mbs, ground_body, sole_point_m, marker_pad,
+        lambda d, v, t, xp: deck_contact_force_vector(d, v, t, x0, deck, gp, fp, xp), path, keep)
 
 
 def add_wind(mbs, rocket_body: int, sea) -> dict:
