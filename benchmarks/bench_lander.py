@@ -29,7 +29,7 @@ def _timed_run(case, model):
     return time.perf_counter() - t0, r
 
 
-def run(smoke: bool) -> list[dict]:
+def run(smoke: bool, out_dir=None) -> list[dict]:
     from flexland.convergence import format_table, lander_peaks, mode_convergence
 
     t_end = 0.05 if smoke else 0.5
@@ -69,4 +69,34 @@ def run(smoke: bool) -> list[dict]:
                                                        last["change_accel_to_next"]), "-",
             "relative change of peak strut load / accel from 16 to 24 CB modes per part; "
             "table:\n" + format_table(rows), "< 0.01", "accuracy", {"max": 0.01}))
+        for row in rows:
+            figures.append(fig(f"lander_flexible_wall_s.modes_{row['n_modes']}",
+                               row["wall_time_s"], "s",
+                               f"wall time of the full flexible all-legs case with "
+                               f"{row['n_modes']} CB modes per part (same run)"))
+        if out_dir is not None:
+            plot_cost_vs_modes([r["n_modes"] for r in rows], [r["wall_time_s"] for r in rows],
+                               Path(out_dir) / "lander_cost_vs_modes.png")
     return figures
+
+
+def plot_cost_vs_modes(n_modes, wall_s, path):
+    """Scaling curve: flexible lander wall time vs CB modes per part, with a power-law fit."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n, w = np.asarray(n_modes, float), np.asarray(wall_s, float)
+    slope, icpt = np.polyfit(np.log(n), np.log(w), 1)
+    fig_, ax = plt.subplots(figsize=(5.5, 3.6))
+    ax.loglog(n, w, "o-", label="measured")
+    ax.loglog(n, np.exp(icpt) * n**slope, "--", label=f"fit ~ modes^{slope:.2f}")
+    ax.set_xlabel("CB modes per part (strut and aux beam)")
+    ax.set_ylabel("wall time, rlv_all_legs flexible [s]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig_.tight_layout()
+    fig_.savefig(path, dpi=120)
+    plt.close(fig_)
+    return slope
