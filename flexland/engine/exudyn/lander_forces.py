@@ -9,7 +9,7 @@ from __future__ import annotations
 import exudyn.itemInterface as eii
 import numpy as np
 
-from flexland.engine.exudyn.symbolic_ops import SYM
+from flexland.engine.exudyn.symbolic_ops import SYM, coordinate_spring_force_function
 from flexland.physics import contact, friction, oleo
 
 # Regularisation of |v_t| in the friction direction v_t/|v_t| [m/s]; mu(v) ~ v^2 near 0, so
@@ -39,17 +39,10 @@ def contact_force_vector(disp, vel, gp: contact.ContactParams, fp: friction.Fric
 def add_buffer(mbs, marker_strut, marker_piston, extended_length_m: float,
                bp: oleo.OleoParams, path: str, keep: list):
     """Buffer between the strut's lower end (outer cylinder) and the footpad end of the rod."""
-    if path == "python":
-        def uf(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
-            return float(buffer_tension_n(deltaL, deltaL_t, bp))
-    else:
-        def uf_sym(mbs, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
-            return buffer_tension_n(deltaL, deltaL_t, bp, SYM)
-
-        from exudyn.advancedUtilities import CreateSymbolicUserFunction
-        uf = CreateSymbolicUserFunction(mbs, uf_sym, "springForceUserFunction",
-                                        itemTypeName="ObjectConnectorSpringDamper")
-        keep.append(uf)
+    uf = coordinate_spring_force_function(lambda dl, dl_t, xp: buffer_tension_n(dl, dl_t, bp, xp),
+                                          item_type="ObjectConnectorSpringDamper", path=path,
+                                          mbs=mbs)
+    keep.append(uf)
     return mbs.AddObject(eii.ObjectConnectorSpringDamper(
         markerNumbers=[marker_strut, marker_piston], referenceLength=extended_length_m,
         stiffness=0.0, damping=0.0, springForceUserFunction=uf,

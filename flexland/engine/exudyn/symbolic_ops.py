@@ -44,8 +44,9 @@ SYM = SymbolicOps()
 
 def coordinate_spring_force_function(law, item_type="ObjectConnectorCoordinateSpringDamper",
                                      path="symbolic", mbs=None):
-    """Wrap ``law(displacement, velocity, xp) -> force`` as a CoordinateSpringDamper user
-    function. ``path='python'`` gives the readable Python reference; ``'symbolic'`` records it
+    """Wrap ``law(displacement, velocity, xp) -> force`` as a scalar spring-force user
+    function (CoordinateSpringDamper, or any item with the same 8 arguments such as
+    SpringDamper). ``path='python'`` gives the readable Python reference; ``'symbolic'`` records it
     with exudyn.symbolic (keep the returned object alive while the system exists)."""
     import numpy as np
 
