@@ -1,4 +1,10 @@
-"""Result: named time channels with units, saved as CSV + JSON summary."""
+"""Result: named time channels with units and meanings; saved as CSV + JSON sidecar.
+
+A channel is a single signal (``accel``) or a member of a *family* declared with a count
+(``strut_force[1..4]``, stored as columns ``strut_force_1`` ... ``strut_force_4``). Code
+above the engines asks a Result for a family's members (:meth:`Result.family`) and never
+builds or parses the suffixes itself: :func:`member_name` is the one place that does.
+"""
 from __future__ import annotations
 
 import json
@@ -7,6 +13,44 @@ from pathlib import Path
 
 import numpy as np
 
+from flexland.errors import UserInputError
+
+SIDECAR_FORMAT = "flexland.result/1"
+ENERGY_ERROR = "energy_error"  # every system's energy-balance channel: total minus initial [J]
+
+
+def member_name(family: str, index: int) -> str:
+    """Column name of member ``index`` (1-based) of ``family``."""
+    return f"{family}_{index}"
+
+
+@dataclass(frozen=True)
+class ChannelSpec:
+    """A declared channel: SI unit, one-line meaning, and for a family its member count.
+
+    ``free_fall_g``: the channel's value before touchdown in units of gravity (an
+    accelerometer in free fall reads -1 g; forces and strokes read 0), used when a record
+    is extended to before touchdown. ``peak``: summary.json lists its peak. ``measured``:
+    a drop test instruments it (campaign data may hold it). ``display``: (axis label,
+    scale from SI) for figures."""
+
+    name: str
+    unit: str
+    meaning: str
+    count: int = 0
+    free_fall_g: float = 0.0
+    peak: bool = False
+    measured: bool = False
+    display: tuple = ()
+
+    def members(self) -> tuple:
+        if self.count <= 0:
+            return (self.name,)
+        return tuple(member_name(self.name, i) for i in range(1, self.count + 1))
+
+    def label(self) -> str:
+        return f"{self.name}[1..{self.count}]" if self.count else self.name
+
 
 @dataclass
 class Result:
@@ -14,10 +58,24 @@ class Result:
     channels: dict[str, np.ndarray]
     units: dict[str, str]
     meta: dict = field(default_factory=dict)
+    specs: dict = field(default_factory=dict)  # member name -> ChannelSpec (when declared)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.channels[name]
 
+    def family(self, name: str) -> list[str]:
+        """Channels of family ``name`` present in this result, or ``[name]`` if it is a
+        single channel; ``[]`` when neither exists."""
+        members = [n for n, s in self.specs.items() if s.name == name and s.count > 0]
+        if members:
+            return [n for n in members if n in self.channels]
+        return [name] if name in self.channels else []
+
+    def meaning(self, name: str) -> str:
+        s = self.specs.get(name)
+        return s.meaning if s is not None else ""
+
+    # -- files ------------------------------------------------------------------------
     def save_csv(self, path: str | Path) -> None:
         names = list(self.channels)
         data = np.column_stack([self.time_s] + [self.channels[n] for n in names])
@@ -26,6 +84,23 @@ class Result:
         np.savetxt(tmp, data, delimiter=",", header=header, comments="", fmt="%.9g")
         tmp.replace(path)  # never leave a half-written result under the final name
 
+    def sidecar(self, case_hash: str = "") -> dict:
+        chans = {}
+        for n in self.channels:
+            s = self.specs.get(n)
+            chans[n] = {"unit": self.units.get(n, ""), "meaning": s.meaning if s else "",
+                        "family": (s.name if s is not None and s.count > 0 else None)}
+        meta = {k: v for k, v in self.meta.items() if k != "dense"}
+        return {"format": SIDECAR_FORMAT, "time_unit": "s", "channels": chans,
+                "case_sha256": case_hash, "engine": meta}
+
+    def save(self, out_dir: str | Path, case_hash: str = "") -> None:
+        """``result.csv`` (column ``time`` then channels) + ``result.json`` (units,
+        meanings, families, engine metadata, case hash)."""
+        out = Path(out_dir)
+        self.save_csv(out / "result.csv")
+        write_json(out / "result.json", self.sidecar(case_hash))
+
     @classmethod
     def load_csv(cls, path: str | Path, units: dict[str, str] | None = None) -> "Result":
         with open(path) as fh:
@@ -33,6 +108,28 @@ class Result:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         chans = {n: data[:, i + 1] for i, n in enumerate(header[1:])}
         return cls(data[:, 0], chans, dict(units or {}))
+
+    @classmethod
+    def load(cls, out_dir: str | Path) -> "Result":
+        """A saved result with its units, meanings and families (from ``result.json``)."""
+        out = Path(out_dir)
+        side = out / "result.json"
+        try:
+            doc = json.loads(side.read_text())
+            chans = doc["channels"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise UserInputError(f"{side}: not a flexland result sidecar ({exc})") from None
+        res = cls.load_csv(out / "result.csv", {n: c.get("unit", "") for n, c in chans.items()})
+        counts: dict = {}
+        for c in chans.values():
+            if c.get("family"):
+                counts[c["family"]] = counts.get(c["family"], 0) + 1
+        for n, c in chans.items():
+            fam = c.get("family")
+            res.specs[n] = ChannelSpec(fam or n, c.get("unit", ""), c.get("meaning", ""),
+                                       counts.get(fam, 0) if fam else 0)
+        res.meta = dict(doc.get("engine", {}))
+        return res
 
 
 def write_json(path: str | Path, obj) -> None:

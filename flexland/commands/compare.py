@@ -19,17 +19,19 @@ def add_parser(sub):
 def main(args) -> int:
     from flexland.api import compare_case
     from flexland.errors import UserInputError
+    from flexland.systems.registry import get_system
 
     models = tuple(m.strip() for m in args.models.split(",") if m.strip())
-    bad = [m for m in models if m not in ("rigid", "flexible")]
-    if bad or not models:
-        raise UserInputError(f"--models {args.models!r}: expected a comma list of rigid, flexible")
+    if not models:
+        raise UserInputError(f"--models {args.models!r}: expected a comma list of models")
     if args.lowpass_hz < 0:
         raise UserInputError(f"--lowpass-hz {args.lowpass_hz:g}: expected >= 0")
     doc = compare_case(args.case, args.out, overrides=args.overrides, models=models,
                        lowpass_hz=args.lowpass_hz or None, mode_convergence=args.mode_convergence)
+    spec = get_system(doc["system"])
     for name, m in doc["models"].items():
-        print(f"{doc['case']} {name}: peak accel {m['peak_accel_g']:.3f} g, peak strut "
-              f"{m['peak_strut_force_n']:.4g} N, max stroke {m['max_stroke_m'] * 1e3:.1f} mm")
+        print(f"{doc['case']} {name}: " + ", ".join(
+            f"{x.label.lower()} {m[x.key] * x.display_scale:.4g} {x.shown_unit}"
+            for x in spec.headline if x.in_table))
     print(f"wrote {args.out}/report.md, comparison.json, comparison.png")
     return 0

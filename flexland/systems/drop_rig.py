@@ -17,7 +17,9 @@ import numpy as np
 
 from flexland.case import quantity, section
 from flexland.physics import contact, oleo
-from flexland.systems.common import Limits, Reference
+from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Ground, Limits, Reference, Simulation,
+                                      buffer_ground_causes, buffer_headline)
+from flexland.systems.spec import G0, CauseModel, ChannelSpec, Param, SystemSpec
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -36,46 +38,8 @@ class Drop:
     gravity_m_s2: float = quantity(9.81, ge=0, lt=100)
 
 
-@dataclass(frozen=True, kw_only=True)
-class Buffer:
-    air_area_m2: float = quantity(gt=0)
-    precharge_pressure_pa: float = quantity(gt=0)
-    atmospheric_pressure_pa: float = quantity(101325.0, ge=0)
-    air_height_m: float = quantity(gt=0, doc="initial air chamber height H0")
-    polytropic_exponent: float = quantity(1.1, ge=1.0, le=1.67)
-    oil_density_kg_m3: float = quantity(gt=0)
-    hydraulic_area_m2: float = quantity(gt=0)
-    discharge_coefficient: float = quantity(gt=0, le=1.0)
-    orifice_area_compression_m2: float = quantity(gt=0)
-    orifice_area_extension_m2: float = quantity(gt=0)
-    seal_friction_n: float = quantity(ge=0)
-    friction_velocity_scale_m_s: float = quantity(0.01, gt=0)
-    end_stop_stiffness_n_m: float = quantity(gt=0)
-    max_stroke_m: float = quantity(gt=0)
-
-    def validate(self) -> str | None:
-        if self.air_height_m <= self.max_stroke_m:
-            return (f"key 'buffer.air_height_m' = {self.air_height_m!r}: expected > "
-                    f"buffer.max_stroke_m ({self.max_stroke_m!r}), else the gas is crushed")
-        if self.precharge_pressure_pa <= self.atmospheric_pressure_pa:
-            return (f"key 'buffer.precharge_pressure_pa' = {self.precharge_pressure_pa!r}: "
-                    f"expected > atmospheric_pressure_pa ({self.atmospheric_pressure_pa!r})")
-        return None
-
-    def params(self) -> oleo.OleoParams:
-        return oleo.OleoParams(**{k: getattr(self, k) for k in oleo.OleoParams.__dataclass_fields__})
 
 
-@dataclass(frozen=True, kw_only=True)
-class Ground:
-    stiffness_n_m_r: float = quantity(gt=0, doc="k in k g^r [N/m^r]")
-    exponent: float = quantity(1.5, ge=1.0, le=3.0)
-    full_damping_penetration_m: float = quantity(gt=0, doc="d_max of eq 6")
-    max_damping_n_s_m: float = quantity(ge=0, doc="c_max of eq 6")
-
-    def params(self) -> contact.ContactParams:
-        return contact.ContactParams(self.stiffness_n_m_r, self.exponent,
-                                     self.full_damping_penetration_m, self.max_damping_n_s_m)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,14 +54,6 @@ class Structure:
     n_modes: int = quantity(8, ge=0, le=200, doc="fixed-interface CB modes of that part")
 
 
-@dataclass(frozen=True, kw_only=True)
-class Simulation:
-    end_time_s: float = quantity(0.5, gt=0, le=100)
-    step_s: float = quantity(1e-4, gt=0, le=1e-2)
-    output_step_s: float = quantity(1e-4, gt=0, le=1e-1)
-    solver: str = quantity("generalized_alpha", choices=("generalized_alpha", "trapezoidal", "rk4"))
-    force_path: str = quantity("symbolic", choices=("symbolic", "python"),
-                               doc="user-function path: compiled symbolic or Python reference")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -128,19 +84,27 @@ class DropRigCase:
 
 
 # --- channels -------------------------------------------------------------------------
-CHANNEL_UNITS = {
-    "accel": "m/s^2",  # carriage vertical acceleration, positive up
-    "strut_force": "N",  # buffer axial force, compression positive
-    "stroke": "m",  # buffer compression
-    "stroke_rate": "m/s",
-    "ground_force": "N",  # vertical footpad contact force
-    "carriage_displacement": "m",  # downward
-    "footpad_displacement": "m",  # downward = ground penetration
-    "energy_kinetic": "J",
-    "energy_potential": "J",  # gravity + gas + end stop + ground elastic + structure
-    "energy_dissipated": "J",
-    "energy_error": "J",  # total - initial
-}
+_G_DISPLAY = ("vertical acceleration [g]", 1.0 / G0)
+CHANNELS = (
+    ChannelSpec("accel", "m/s^2", "carriage vertical acceleration, positive up", free_fall_g=-1.0,
+                peak=True, measured=True, display=_G_DISPLAY),
+    ChannelSpec("strut_force", "N", "buffer axial force, compression positive", peak=True,
+                measured=True, display=("strut force [kN]", 1e-3)),
+    ChannelSpec("stroke", "m", "buffer compression", peak=True, measured=True,
+                display=("buffer stroke [mm]", 1e3)),
+    ChannelSpec("stroke_rate", "m/s", "buffer compression rate", measured=True),
+    ChannelSpec("ground_force", "N", "vertical footpad contact force", peak=True, measured=True,
+                display=("footpad ground force [kN]", 1e-3)),
+    ChannelSpec("carriage_displacement", "m", "carriage displacement, downward"),
+    ChannelSpec("footpad_displacement", "m", "footpad displacement, downward (= ground penetration)"),
+    ChannelSpec("end_b_displacement", "m", "flexible: buffer-side end of the structure, downward"),
+    ChannelSpec("structure_compression", "m", "flexible: carriage minus buffer-side end displacement"),
+    ChannelSpec("energy_kinetic", "J", "kinetic energy of all masses (and the flexible structure)"),
+    ChannelSpec("energy_potential", "J", "gravity + gas + end stop + ground elastic + structure strain"),
+    ChannelSpec("energy_dissipated", "J", "orifice + seal + ground damping + structural damping work"),
+    ChannelSpec("energy_error", "J", "total energy minus its initial value"),
+)
+CHANNEL_UNITS = {c.name: c.unit for c in CHANNELS}
 
 
 def initial_energy_j(case: DropRigCase) -> float:
@@ -241,3 +205,47 @@ def initial_state(case: DropRigCase) -> np.ndarray:
     if case.structure.compliance_m_n > 0:
         return np.array([0.0, v0, 0.0, v0, 0.0, v0, 0.0])
     return np.array([0.0, v0, 0.0, v0, 0.0])
+
+
+def _seed_structure(features: dict, case) -> list:
+    f = features.get("residual_frequency_hz")
+    if not f:
+        return []
+    k = case.carriage.mass_kg * (2 * np.pi * f) ** 2
+    return [{"structure.compliance_m_n": 1.0 / k, "structure.damping_ratio": z} for z in (0.05, 0.2)]
+
+
+def _structure_overrides(case, values: dict) -> dict:
+    return {"structure.compliance_m_n": values["structure.compliance_m_n"],
+            "structure.damping_ratio": values["structure.damping_ratio"]}
+
+
+SYSTEM = SystemSpec(
+    name="drop_rig",
+    description="reference drop rig: one leg's share of the 5.2 t rocket in a drop tower (2 DOF)",
+    case_class=DropRigCase,
+    models=("rigid", "flexible"),
+    engines={"exudyn": ("rigid", "flexible"), "scipy": ("rigid", "rate_dependent_gas")},
+    channels=CHANNELS,
+    headline=buffer_headline("accel", "strut_force", "stroke", "ground_force"),
+    limits=BUFFER_LIMITS,
+    impact_energy_j=initial_energy_j,
+    gravity_key="drop.gravity_m_s2",
+    energy_tolerance=0.005,
+    energy_tolerances={"flexible": 0.02},
+    smoke_overrides={"simulation.end_time_s": 0.05},
+    plot_channels=("accel", "strut_force", "stroke", "ground_force"),
+    roles={"accel": "accel", "load": "strut_force", "stroke": "stroke",
+           "contact_force": "ground_force"},
+    onset_channels=("stroke", "strut_force", "accel", "ground_force"),
+    campaign_conditions={
+        "drop.touchdown_velocity_m_s": (2.0, 1.5, 2.5, 1.75, 2.25, 1.25, 2.75, 1.6, 2.4, 1.9),
+        "carriage.mass_kg": (1300.0, 1100.0, 1500.0, 1200.0, 1400.0)},
+    causes={**buffer_ground_causes(),
+            "structural_flexibility": CauseModel(
+                (Param("structure.compliance_m_n", 1e-8, 3e-6, log=True, unit="m/N"),
+                 Param("structure.damping_ratio", 0.005, 0.5, log=True)),
+                _structure_overrides, seeds=_seed_structure)},
+    cause_notes={"footpad_friction": "the drop rig moves vertically only: no footpad sliding",
+                 "elastomer_hysteresis": "no elastomer element in the oleo-pneumatic buffer"},
+)

@@ -26,9 +26,11 @@ import numpy as np
 
 from flexland.case import quantity, section
 from flexland.physics import oleo
-from flexland.physics.friction import FrictionParams
-from flexland.systems.common import Limits, Reference
-from flexland.systems.drop_rig import Buffer, Ground, Simulation
+from flexland.results import member_name
+from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Friction, Ground, Limits, Reference,
+                                      Simulation, buffer_ground_causes, buffer_headline,
+                                      footpad_friction_cause)
+from flexland.systems.spec import G0, CauseModel, ChannelSpec, Metric, SystemSpec
 
 N_LEGS = 4
 LANDING_FORMS = ("all_legs", "1-2-1", "2-2")
@@ -66,7 +68,7 @@ class Leg:
     strut_part: str = quantity("", doc="part file of the main strut")
     aux_beam_part: str = quantity("", doc="part file of the auxiliary beam")
     n_modes: int = quantity(8, ge=0, le=24, doc="fixed-interface CB modes per part")
-    auto_modes: bool = quantity(False, doc="choose n_modes by convergence (flexland.convergence):"
+    auto_modes: bool = quantity(False, doc="choose n_modes by convergence (flexland.analysis.convergence):"
                                 " the smallest of 4, 8, 12, 16, 24 whose peaks change < 1 % to the next")
     reduction_modes: int = quantity(24, ge=1, le=60, doc="fixed-interface modes computed and "
                                     "cached per part; a run takes the first n_modes")
@@ -90,29 +92,6 @@ class Leg:
         return self.strut_mass_kg + self.piston_mass_kg + self.footpad_mass_kg + self.aux_beam_mass_kg
 
 
-@dataclass(frozen=True, kw_only=True)
-class Friction:
-    """Seed 000 eq 7 (ADAMS STEP friction), footpad on the cement floor."""
-
-    static_coefficient: float = quantity(gt=0, le=2.0)
-    dynamic_coefficient: float = quantity(gt=0, le=2.0)
-    static_transition_velocity_m_s: float = quantity(gt=0)
-    dynamic_transition_velocity_m_s: float = quantity(gt=0)
-
-    def validate(self) -> str | None:
-        if self.dynamic_transition_velocity_m_s <= self.static_transition_velocity_m_s:
-            return ("key 'friction.dynamic_transition_velocity_m_s' = "
-                    f"{self.dynamic_transition_velocity_m_s!r}: expected > "
-                    f"friction.static_transition_velocity_m_s ({self.static_transition_velocity_m_s!r})")
-        if self.dynamic_coefficient > self.static_coefficient:
-            return (f"key 'friction.dynamic_coefficient' = {self.dynamic_coefficient!r}: expected "
-                    f"<= friction.static_coefficient ({self.static_coefficient!r})")
-        return None
-
-    def params(self) -> FrictionParams:
-        return FrictionParams(self.static_coefficient, self.dynamic_coefficient,
-                              self.static_transition_velocity_m_s,
-                              self.dynamic_transition_velocity_m_s)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -296,40 +275,43 @@ def static_strut_ratio(case: LanderCase) -> float:
 
 
 # --- channels ---------------------------------------------------------------------------
-
-def _leg_channels():
-    units = {}
-    for i in range(1, N_LEGS + 1):
-        units[f"strut_force_{i}"] = "N"  # buffer axial force, compression positive
-        units[f"strut_gauge_force_{i}"] = "N"  # flexible: main-strut axial force at mid-length
-        #                                        (strain gauges), compression positive
-        units[f"stroke_{i}"] = "m"  # buffer compression
-        units[f"stroke_rate_{i}"] = "m/s"
-        units[f"ground_force_{i}"] = "N"  # vertical footpad contact force
-        units[f"friction_force_{i}"] = "N"  # horizontal footpad force magnitude
-    return units
-
-
-CHANNEL_UNITS = {
-    "accel": "m/s^2",  # rocket body vertical acceleration, positive up
-    "strut_force": "N", "stroke": "m", "ground_force": "N",  # = leg 1 (touches first)
-    **_leg_channels(),
-    "vehicle_height": "m",  # rocket body CG height above the ground
-    "vehicle_vertical_velocity": "m/s",
-    "vehicle_horizontal_displacement": "m",  # |CG horizontal displacement|
-    "vehicle_tilt": "rad",  # angle of the rocket axis from the vertical
-    "stability_margin": "m",  # Sec. 4.3: body CG projection to the nearest pad-to-pad line
-    #                           (horizontal projections of CG and pads, i.e. along gravity)
-    "deck_heave": "m",  # sea: deck heave h(t) - h(0) at the pitch axis (x = 0)
-    "deck_pitch": "rad",  # sea: deck pitch theta(t), z_deck = h + theta x
-    "vehicle_downwind_displacement": "m",  # sea: body CG displacement along the wind azimuth
-    "energy_kinetic": "J",
-    "energy_potential": "J",  # gravity + gas + end stops + ground elastic
-    "energy_dissipated": "J",  # orifice + seal + ground damping + footpad friction (+ modal damping)
-    "energy_strain": "J",  # elastic strain energy of the flexible parts (--model flexible)
-    "energy_flexible_kinetic": "J",  # kinetic energy of the FFRF parts (incl. vibration)
-    "energy_error": "J",  # total - initial
-}
+CHANNELS = (
+    ChannelSpec("accel", "m/s^2", "rocket body vertical acceleration, positive up", free_fall_g=-1.0,
+                peak=True, measured=True, display=("vertical acceleration [g]", 1.0 / G0)),
+    ChannelSpec("strut_force", "N", "leg No. 1 (touches first): = strut_force_1", peak=True,
+                measured=True, display=("strut force [kN]", 1e-3)),
+    ChannelSpec("stroke", "m", "leg No. 1: = stroke_1", peak=True, measured=True,
+                display=("buffer stroke [mm]", 1e3)),
+    ChannelSpec("ground_force", "N", "leg No. 1: = ground_force_1", peak=True, measured=True,
+                display=("footpad ground force [kN]", 1e-3)),
+    ChannelSpec("strut_force", "N", "buffer axial force of leg i, compression positive",
+                count=N_LEGS, peak=True, measured=True, display=("strut force [kN]", 1e-3)),
+    ChannelSpec("strut_gauge_force", "N", "flexible: main-strut axial force at mid-length of leg i "
+                "(strain gauges), compression positive", count=N_LEGS),
+    ChannelSpec("stroke", "m", "buffer compression of leg i", count=N_LEGS, peak=True, measured=True,
+                display=("buffer stroke [mm]", 1e3)),
+    ChannelSpec("stroke_rate", "m/s", "buffer compression rate of leg i", count=N_LEGS),
+    ChannelSpec("ground_force", "N", "vertical footpad contact force of leg i", count=N_LEGS,
+                peak=True, measured=True, display=("footpad ground force [kN]", 1e-3)),
+    ChannelSpec("friction_force", "N", "horizontal footpad force magnitude of leg i", count=N_LEGS),
+    ChannelSpec("vehicle_height", "m", "rocket body CG height above the ground"),
+    ChannelSpec("vehicle_vertical_velocity", "m/s", "rocket body CG vertical velocity, up"),
+    ChannelSpec("vehicle_horizontal_displacement", "m", "|CG horizontal displacement|"),
+    ChannelSpec("vehicle_tilt", "rad", "angle of the rocket axis from the vertical"),
+    ChannelSpec("stability_margin", "m", "Sec. 4.3: body CG projection to the nearest pad-to-pad "
+                "line (horizontal projections, i.e. along gravity)"),
+    ChannelSpec("deck_heave", "m", "sea: deck heave h(t) - h(0) at the pitch axis (x = 0)"),
+    ChannelSpec("deck_pitch", "rad", "sea: deck pitch theta(t), z_deck = h + theta x"),
+    ChannelSpec("vehicle_downwind_displacement", "m", "sea: body CG displacement along the wind"),
+    ChannelSpec("energy_kinetic", "J", "kinetic energy of all bodies"),
+    ChannelSpec("energy_potential", "J", "gravity + gas + end stops + ground elastic"),
+    ChannelSpec("energy_dissipated", "J", "orifice + seal + ground damping + footpad friction "
+                "(+ modal damping)"),
+    ChannelSpec("energy_strain", "J", "elastic strain energy of the flexible parts (flexible)"),
+    ChannelSpec("energy_flexible_kinetic", "J", "kinetic energy of the FFRF parts (flexible)"),
+    ChannelSpec("energy_error", "J", "total energy minus its initial value"),
+)
+CHANNEL_UNITS = {n: c.unit for c in CHANNELS for n in c.members()}
 
 
 def initial_energy_j(case: LanderCase) -> float:
@@ -337,3 +319,40 @@ def initial_energy_j(case: LanderCase) -> float:
     td = case.touchdown
     v2 = td.vertical_velocity_m_s**2 + td.horizontal_velocity_m_s**2
     return 0.5 * case.vehicle.total_mass_kg * v2
+
+
+SYSTEM = SystemSpec(
+    name="rlv_lander",
+    description="seed 000: 5.2 t reusable rocket on four inverted legs with oleo-pneumatic buffers",
+    case_class=LanderCase,
+    models=("rigid", "flexible"),
+    engines={"exudyn": ("rigid", "flexible")},
+    channels=CHANNELS,
+    headline=buffer_headline("accel", member_name("strut_force", 1), member_name("stroke", 1),
+                             member_name("ground_force", 1)),
+    study=(Metric("peak_accel_g", "accel", "Peak vertical acceleration", "g", scale=1.0 / G0),
+           Metric("peak_strut_force_n", "strut_force", "Peak strut load, any leg", "N",
+                  over_family=True),
+           Metric("max_stroke_m", "stroke", "Maximum buffer stroke, any leg", "m", over_family=True),
+           Metric("peak_ground_force_n", "ground_force", "Peak footpad ground force, any leg", "N",
+                  over_family=True)),
+    limits=BUFFER_LIMITS,
+    impact_energy_j=initial_energy_j,
+    gravity_key="touchdown.gravity_m_s2",
+    energy_tolerance=0.01,
+    energy_tolerances={"flexible": 0.02},
+    smoke_overrides={"simulation.end_time_s": 0.04},
+    plot_channels=("accel", member_name("strut_force", 1), member_name("stroke", 1),
+                   member_name("ground_force", 1)),
+    roles={"accel": "accel", "load": "strut_force", "stroke": "stroke",
+           "contact_force": "ground_force"},
+    onset_channels=("stroke", "strut_force", "accel", "ground_force"),
+    causes={**buffer_ground_causes(),
+            "structural_flexibility": CauseModel(model="flexible"),  # rigid -> FFRF legs
+            "footpad_friction": footpad_friction_cause()},
+    cause_notes={"elastomer_hysteresis": "no elastomer element in the oleo-pneumatic buffers"},
+    mode_count_key="leg.n_modes",
+    mode_count_max_key="leg.reduction_modes",
+    convergence_metrics=("peak_strut_force_n", "peak_accel_g"),
+    auto_modes_key="leg.auto_modes",
+)

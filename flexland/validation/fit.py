@@ -15,7 +15,7 @@ from scipy.optimize import least_squares
 
 from flexland.api import simulate
 from flexland.errors import SimulationDiverged, UserInputError
-from flexland.metrics import peak
+from flexland.analysis.metrics import peak
 from flexland.validation import align
 from flexland.validation.campaign import parse_peak_key
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexland.metrics import peak
+from flexland.analysis.metrics import peak
 
 ISO_SAMPLE_HZ = 10_000.0
 

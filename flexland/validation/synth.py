@@ -87,7 +87,7 @@ def _truth(case_source, cond: dict, hidden: dict, variant, variant_params, recor
     ov["simulation.end_time_s"] = record_s
     case = load_case(case_source, ov)
     if variant:
-        from flexland.validation.variants import simulate_variant
+        from flexland.engine.scipy_ref.drop_rig_variants import simulate_variant
 
         return case, simulate_variant(case, variant, variant_params or {})
     return base, simulate(case)

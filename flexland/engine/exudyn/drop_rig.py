@@ -71,26 +71,34 @@ def _add_state_sensors(mbs, node):
             for ov in (exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t)]
 
 
-def simulate_drop_rig(case: drop_rig.DropRigCase, progress: bool = False) -> Result:
+def build_model(case: drop_rig.DropRigCase) -> runner.BuiltModel:
+    """The rigid rig (2 DOF, or 3 with the lumped series structure) with its sensors."""
     sc, mbs, nodes, keep = build(case)
     sensors = {name: _add_state_sensors(mbs, n) for name, n in nodes.items()
                if name != "structure" or n != nodes["carriage"]}
-    mbs.Assemble()
-    settings = runner.make_settings(case.simulation, progress=progress)
-    info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
 
     def states(name):
         t, x = runner.sensor_values(mbs, sensors[name][0])
         _, v = runner.sensor_values(mbs, sensors[name][1])
         return t, x[:, 0], v[:, 0]
 
-    t, x1, v1 = states("carriage")
-    _, x2, v2 = states("footpad")
-    x3, v3 = (states("structure")[1:] if "structure" in sensors else (x1, v1))
-    runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
-    chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
-    meta = {"engine": "exudyn", "exudyn_version": exu.config.Version(), "model": "rigid",
-            "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
-            "solver": case.simulation.solver, **info}
-    del keep
-    return Result(t, chans, dict(drop_rig.CHANNEL_UNITS), meta)
+    def read_channels():
+        t, x1, v1 = states("carriage")
+        _, x2, v2 = states("footpad")
+        x3, v3 = (states("structure")[1:] if "structure" in sensors else (x1, v1))
+        runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
+        return t, drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
+
+    return runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT, keep=keep)
+
+
+def simulate(case: drop_rig.DropRigCase, model: str = "rigid", progress: bool = False,
+             options: dict | None = None) -> Result:
+    """``model``: "rigid" (1-D masses) or "flexible" (CB/FFRF structure part)."""
+    if model == "flexible":
+        from flexland.engine.exudyn.drop_rig_flexible import build_model as build_flexible
+
+        built = build_flexible(case, (options or {}).get("body"))
+    else:
+        built = build_model(case)
+    return runner.run(built, case, model, progress)

@@ -151,7 +151,7 @@ def _sensor(mbs, node, ov):
     return mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False, outputVariableType=ov))
 
 
-def simulate_drop_rig_flexible(case: drop_rig.DropRigCase, progress: bool = False, body=None) -> Result:
+def build_model(case: drop_rig.DropRigCase, body=None) -> runner.BuiltModel:
     sc, mbs, parts, keep = build(case, body)
     h = parts["handle"]
     OV = exu.OutputVariableType
@@ -160,38 +160,35 @@ def simulate_drop_rig_flexible(case: drop_rig.DropRigCase, progress: bool = Fals
             "q": _sensor(mbs, h.modal_node, OV.Coordinates), "q_t": _sensor(mbs, h.modal_node, OV.Coordinates_t),
             "pad_pos": _sensor(mbs, parts["footpad_node"], OV.Position),
             "pad_vel": _sensor(mbs, parts["footpad_node"], OV.Velocity)}
-    mbs.Assemble()
-    settings = runner.make_settings(case.simulation, progress=progress)
-    tune_newton(settings)
-    info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
-    data = {k: np.asarray(mbs.GetSensorStoredData(s)) for k, s in sens.items()}
-    t = data["frame_pos"][:, 0]
-    q, q_t = data["q"][:, 1:], data["q_t"][:, 1:]
-    # vertical (global z) displacement per modal coordinate of end_b: e_z . A . t_b
-    rb = h.prepared.basis
-    nodes_b = rb.interface_nodes["end_b"]
-    w_b = rb.interface_weights["end_b"]
-    t_b = sum(wi * rb.mode_basis[3 * n:3 * n + 3] for wi, n in zip(w_b, nodes_b))  # (3, m)
-    A = parts["rotation"]
-    cz_b = (A @ t_b)[2]
-    z_frame, vz_frame = data["frame_pos"][:, 3], data["frame_vel"][:, 3]
-    x1, v1 = -(z_frame - z_frame[0]), -vz_frame
-    x3, v3 = x1 - q @ cz_b, v1 - q_t @ cz_b
-    x2, v2 = -data["pad_pos"][:, 3], -data["pad_vel"][:, 3]
-    runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
-    chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
-    chans["accel"] = data["frame_acc"][:, 3]
-    _add_structure_energy(case, chans, parts["structure_only"], A, t, x1, v1, q, q_t)
-    chans["end_b_displacement"] = x3
-    chans["structure_compression"] = x1 - x3
-    units = dict(drop_rig.CHANNEL_UNITS, end_b_displacement="m", structure_compression="m")
-    meta = {"engine": "exudyn", "exudyn_version": exu.config.Version(), "model": "flexible",
-            "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
-            "solver": case.simulation.solver, "part": case.structure.part, "n_modes": h.n_modes,
+
+    def read_channels():
+        data = {k: np.asarray(mbs.GetSensorStoredData(s)) for k, s in sens.items()}
+        t = data["frame_pos"][:, 0]
+        q, q_t = data["q"][:, 1:], data["q_t"][:, 1:]
+        # vertical (global z) displacement per modal coordinate of end_b: e_z . A . t_b
+        rb = h.prepared.basis
+        nodes_b = rb.interface_nodes["end_b"]
+        w_b = rb.interface_weights["end_b"]
+        t_b = sum(wi * rb.mode_basis[3 * n:3 * n + 3] for wi, n in zip(w_b, nodes_b))  # (3, m)
+        A = parts["rotation"]
+        cz_b = (A @ t_b)[2]
+        z_frame, vz_frame = data["frame_pos"][:, 3], data["frame_vel"][:, 3]
+        x1, v1 = -(z_frame - z_frame[0]), -vz_frame
+        x3, v3 = x1 - q @ cz_b, v1 - q_t @ cz_b
+        x2, v2 = -data["pad_pos"][:, 3], -data["pad_vel"][:, 3]
+        runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
+        chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
+        chans["accel"] = data["frame_acc"][:, 3]
+        _add_structure_energy(case, chans, parts["structure_only"], A, t, x1, v1, q, q_t)
+        chans["end_b_displacement"] = x3
+        chans["structure_compression"] = x1 - x3
+        return t, chans
+
+    meta = {"part": case.structure.part, "n_modes": h.n_modes,
             "structure_mass_kg": float(parts["structure_only"].invariants.mass_kg),
-            "fixed_base_frequencies_hz": [float(f) for f in h.prepared.fixed_frame_frequencies_hz[:6]], **info}
-    del keep
-    return Result(t, chans, units, meta)
+            "fixed_base_frequencies_hz": [float(f) for f in h.prepared.fixed_frame_frequencies_hz[:6]]}
+    return runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT, configure=tune_newton,
+                             meta=meta, keep=keep)
 
 
 def _add_structure_energy(case, chans, prep, A, t, x1, v1, q, q_t):

@@ -4,6 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from flexland.engine.exudyn import runner
+from flexland.engine.exudyn.lander_flexible import flexible_part_energies
+from flexland.engine.exudyn.sea_deck import deck_penetration
 from flexland.physics import contact, friction, oleo
 from flexland.physics.stability import stability_margin_m
 from flexland.systems import rlv_lander as sysdef
@@ -46,7 +48,6 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         runner.check_finite(f"stroke_{i + 1}", t, s, case.buffer.air_height_m,
                             "likely cause: the buffer crushed its gas column (stroke beyond H0)")
         if "deck" in handles:  # moving deck: penetration relative to z = h(t) + theta(t) x
-            from flexland.engine.exudyn.sea_deck import deck_penetration
 
             pen, pen_rate = deck_penetration(st["disp"], st["vel"], t, leg["layout"]["sole"][0],
                                              handles["deck"])
@@ -88,7 +89,6 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         _, vel = runner.sensor_values(mbs, sens[(j, "vel")])
         _, om = runner.sensor_values(mbs, sens[(j, "omega")])
         if "handle" in part.extra:  # FFRF part: exact kinetic energy incl. vibration
-            from flexland.engine.exudyn.lander_flexible import flexible_part_energies
 
             hist = [runner.sensor_values(mbs, sens[(j, k)])[1] for k in ("rot", "q", "q_t")]
             e = flexible_part_energies(part, pos, vel, *hist[:1], om, *hist[1:], g)

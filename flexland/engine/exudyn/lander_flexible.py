@@ -34,6 +34,7 @@ import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import skew_stack
+from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
 from flexland.fem.cache import build_reduced_body, cache_key, default_cache_dir
@@ -184,7 +185,6 @@ class FlexibleLegFactory:
                            "gauge_row": data["gauge_row"]})
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
-        from flexland.engine.exudyn.rlv_lander import rigid_footpad, rigid_piston
 
         n = i + 1
         return {

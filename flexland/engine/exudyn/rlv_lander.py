@@ -23,10 +23,12 @@ import exudyn as exu
 import exudyn.itemInterface as eii
 import numpy as np
 
-from flexland.engine.exudyn import runner
+from flexland.engine.exudyn import runner, sea_deck
+from flexland.engine.exudyn.lander_channels import channels_from_sensors
 from flexland.engine.exudyn.lander_forces import add_buffer, add_ground_contact
-from flexland.engine.exudyn.lander_parts import (Part, add_rigid_part, disc_inertia,
-                                                 frame_from_axis, rod_inertia)
+from flexland.engine.exudyn.lander_flexible import FlexibleLegFactory
+from flexland.engine.exudyn.lander_legs import leg_layout, rigid_leg_parts
+from flexland.engine.exudyn.lander_parts import add_rigid_part, frame_from_axis
 from flexland.errors import UserInputError
 from flexland.results import Result
 from flexland.systems import rlv_lander as sysdef
@@ -38,99 +40,11 @@ DIVERGENCE_HINT = ("likely cause: a stiffness too high for simulation.step_s (gr
 _CYLINDRICAL = [1, 1, 0, 1, 1, 0]  # joint z = strut axis: free slide and spin
 
 
-def leg_layout(case: sysdef.LanderCase, i: int, rot: np.ndarray, trans: np.ndarray) -> dict:
-    """World points and directions of leg i (0..3) at touchdown (buffer at free-fall stroke)."""
-    lg = case.leg
-    geo = sysdef.leg_plane_geometry(case)
-    s0 = sysdef.free_fall_stroke_m(case.buffer.params())
-    e_r, e_z = sysdef.radial_unit(i), np.array([0.0, 0.0, 1.0])
-    th = np.radians(lg.strut_angle_deg)
-    u_v = np.sin(th) * e_r - np.cos(th) * e_z
-    a_v = geo["A"][0] * e_r + geo["A"][1] * e_z
-    b_v = geo["B"][0] * e_r + geo["B"][1] * e_z
-    outer_len = lg.strut_length_m - 0.5 * lg.piston_rod_length_m
-    c_v = a_v + outer_len * u_v
-    f_v = a_v + (lg.strut_length_m - s0) * u_v
-
-    def w(p):
-        return rot @ p + trans
-
-    return {
-        "A": w(a_v), "B": w(b_v), "C": w(c_v), "F": w(f_v),
-        "sole": w(f_v - lg.footpad_height_m * e_z),
-        "pad_centre": w(f_v - 0.5 * lg.footpad_height_m * e_z),
-        "u": rot @ u_v, "e_r": rot @ e_r, "e_t": rot @ np.cross(e_z, e_r), "e_z": rot @ e_z,
-        "outer_length_m": outer_len, "s0_m": s0,
-        "extended_length_m": float(np.linalg.norm(f_v - c_v)) + s0,
-    }
-
-
-def rigid_strut(mbs, case, lay, velocity, gravity, i: int) -> Part:
-    """Main strut (outer cylinder): interfaces 'hinge' (A) and 'buffer' (its lower end C)."""
-    lg = case.leg
-    u = lay["u"]
-    return add_rigid_part(
-        mbs, f"strut_{i + 1}", mass_kg=lg.strut_mass_kg,
-        inertia_kg_m2=rod_inertia(lg.strut_mass_kg, lay["outer_length_m"],
-                                  lg.strut_outer_radius_m, thin_wall=True),
-        com_m=lay["A"] + 0.5 * lay["outer_length_m"] * u, rotation=frame_from_axis(u, lay["e_r"]),
-        velocity_m_s=velocity, gravity_m_s2=gravity,
-        interfaces={"hinge": lay["A"], "buffer": lay["C"]})
-
-
-def rigid_piston(mbs, case, lay, velocity, gravity, i: int) -> Part:
-    """Piston rod: interfaces 'head' (coincident with C at touchdown) and 'pad' (F)."""
-    lg = case.leg
-    u = lay["u"]
-    return add_rigid_part(
-        mbs, f"piston_{i + 1}", mass_kg=lg.piston_mass_kg,
-        inertia_kg_m2=rod_inertia(lg.piston_mass_kg, lg.piston_rod_length_m,
-                                  0.5 * lg.strut_outer_radius_m, thin_wall=False),
-        com_m=lay["F"] - 0.5 * lg.piston_rod_length_m * u, rotation=frame_from_axis(u, lay["e_r"]),
-        velocity_m_s=velocity, gravity_m_s2=gravity,
-        interfaces={"head": lay["C"], "pad": lay["F"]})
-
-
-def rigid_aux_beam(mbs, case, lay, velocity, gravity, i: int) -> Part:
-    """Auxiliary beam: interfaces 'rocket' (B) and 'pad' (F)."""
-    lg = case.leg
-    axis = lay["F"] - lay["B"]
-    return add_rigid_part(
-        mbs, f"aux_beam_{i + 1}", mass_kg=lg.aux_beam_mass_kg,
-        inertia_kg_m2=rod_inertia(lg.aux_beam_mass_kg, float(np.linalg.norm(axis)),
-                                  0.5 * lg.strut_outer_radius_m, thin_wall=True),
-        com_m=0.5 * (lay["B"] + lay["F"]), rotation=frame_from_axis(axis, lay["e_z"]),
-        velocity_m_s=velocity, gravity_m_s2=gravity,
-        interfaces={"rocket": lay["B"], "pad": lay["F"]})
-
-
-def rigid_footpad(mbs, case, lay, velocity, gravity, i: int) -> Part:
-    """Footpad disc: interfaces 'joint' and 'aux' (both at F) and 'sole' (contact point)."""
-    lg = case.leg
-    return add_rigid_part(
-        mbs, f"footpad_{i + 1}", mass_kg=lg.footpad_mass_kg,
-        inertia_kg_m2=disc_inertia(lg.footpad_mass_kg, lg.footpad_radius_m, lg.footpad_height_m),
-        com_m=lay["pad_centre"], rotation=frame_from_axis(lay["e_z"], lay["e_r"]),
-        velocity_m_s=velocity, gravity_m_s2=gravity,
-        interfaces={"joint": lay["F"], "aux": lay["F"], "sole": lay["sole"]})
-
-
-def rigid_leg_parts(mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
-    return {"strut": rigid_strut(mbs, case, lay, velocity, gravity, i),
-            "piston": rigid_piston(mbs, case, lay, velocity, gravity, i),
-            "aux_beam": rigid_aux_beam(mbs, case, lay, velocity, gravity, i),
-            "footpad": rigid_footpad(mbs, case, lay, velocity, gravity, i)}
-
-
 def _leg_parts(model: str, case):
     """Leg-part factory ``(mbs, case, layout, velocity, gravity, i) -> {name: Part}``."""
     if model == "rigid":
         return rigid_leg_parts
     if model == "flexible":
-        try:
-            from flexland.engine.exudyn.lander_flexible import FlexibleLegFactory
-        except ImportError as exc:
-            raise UserInputError(f"--model flexible for rlv_lander: not built yet ({exc})") from None
         return FlexibleLegFactory(case)
     raise UserInputError(f"--model {model!r}: expected 'rigid' or 'flexible'")
 
@@ -145,8 +59,6 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
     velocity = np.array([td.horizontal_velocity_m_s, 0.0, -td.vertical_velocity_m_s])
     deck = None
     if case.sea.enabled:  # seed 000 §4: moving deck + crosswind (flexland.engine.exudyn.sea_deck)
-        from flexland.engine.exudyn import sea_deck
-
         deck = sea_deck.fit_deck(case.sea, case.simulation.end_time_s)
         rot, trans = sysdef.vehicle_pose(case, deck.pitch_rad(0.0))
     else:
@@ -259,38 +171,26 @@ def configure_flexible_solver(settings) -> None:
     ti.newton.absoluteTolerance = 1e-5
 
 
-def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: bool = False) -> Result:
-    auto_rows = None
-    if model == "flexible" and case.leg.auto_modes:
-        from flexland.convergence import resolve_auto_modes
-
-        case, auto_rows = resolve_auto_modes(case)
+def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltModel:
     sc, mbs, handles = build(case, model)
     sens = add_sensors(mbs, handles)
-    mbs.Assemble()
-    settings = runner.make_settings(case.simulation, progress=progress)
-    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    if model == "flexible":
-        configure_flexible_solver(settings)
-    elif case.sea.enabled:
-        # sea: hard deck impacts (deck rising ~2 sigma, deck pitch beyond the rocket's tilt)
-        # made 2 of 80 rigid MC samples fail Newton at h = 1e-4 s; both converge at 5e-5 s.
-        # The step halves only where Newton fails (so samples that converge are unchanged)
-        settings.timeIntegration.adaptiveStep = True
-        settings.timeIntegration.minimumStepSize = 1e-7
-    info = runner.solve(mbs, case.simulation, settings, DIVERGENCE_HINT)
-    from flexland.engine.exudyn.lander_channels import channels_from_sensors
 
-    t, chans = channels_from_sensors(mbs, case, handles, sens)
-    stats = mbs.sys["dynamicSolver"].it if "dynamicSolver" in mbs.sys else None
-    if stats is not None:
-        info = {**info, "steps": int(stats.currentStepIndex),
-                "newton_iterations": int(stats.newtonStepsCount),
-                "jacobian_updates": int(stats.newtonJacobiCount)}
-    meta = {"engine": "exudyn", "exudyn_version": exu.__version__, "model": model,
-            "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
-            "solver": case.simulation.solver, "body_mass_kg": handles["rocket"].mass_kg,
-            "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"], **info}
+    def configure(settings):
+        settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        if model == "flexible":
+            configure_flexible_solver(settings)
+        elif case.sea.enabled:
+            # sea: hard deck impacts (deck rising ~2 sigma, deck pitch beyond the rocket's tilt)
+            # made 2 of 80 rigid MC samples fail Newton at h = 1e-4 s; both converge at 5e-5 s.
+            # The step halves only where Newton fails (so samples that converge are unchanged)
+            settings.timeIntegration.adaptiveStep = True
+            settings.timeIntegration.minimumStepSize = 1e-7
+
+    def read_channels():
+        return channels_from_sensors(mbs, case, handles, sens)
+
+    meta = {"body_mass_kg": handles["rocket"].mass_kg,
+            "free_fall_stroke_m": handles["legs"][0]["layout"]["s0_m"]}
     if "deck" in handles:
         d = handles["deck"]
         meta["sea"] = {"deck_fit_residual_heave_m": d.residual_heave_m,
@@ -305,7 +205,10 @@ def simulate_lander(case: sysdef.LanderCase, model: str = "rigid", progress: boo
     if model == "flexible":
         meta["n_modes"] = case.leg.n_modes
         meta["part_masses_kg"] = {k: p.mass_kg for k, p in handles["legs"][0]["parts"].items()}
-        if auto_rows is not None:
-            meta["mode_convergence"] = auto_rows
-    del handles["keep"]
-    return Result(t, chans, {k: sysdef.CHANNEL_UNITS[k] for k in chans}, meta)
+    return runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT, configure=configure,
+                             meta=meta, keep=handles.pop("keep"))
+
+
+def simulate(case: sysdef.LanderCase, model: str = "rigid", progress: bool = False,
+             options: dict | None = None) -> Result:
+    return runner.run(build_model(case, model), case, model, progress)

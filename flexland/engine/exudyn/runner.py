@@ -3,11 +3,53 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass, field
+from typing import Callable
 
 import exudyn as exu
 import numpy as np
 
 from flexland.errors import SimulationDiverged
+from flexland.results import Result
+
+
+@dataclass
+class BuiltModel:
+    """What a system's builder hands the run skeleton: the assembled-to-be system, how to
+    read its channels after the solve, solver tuning, metadata and the divergence hint."""
+
+    sc: object
+    mbs: object
+    read_channels: Callable  # () -> (time_s, {channel: samples}) after the solve
+    divergence_hint: str
+    configure: Callable | None = None  # (SimulationSettings) -> None, model-specific tuning
+    meta: dict = field(default_factory=dict)
+    keep: list = field(default_factory=list)  # user functions that must outlive the solve
+
+
+def run(built: BuiltModel, case, model: str, progress: bool = False) -> Result:
+    """The one run skeleton: assemble -> settings -> solve (divergence check) -> channels ->
+    Result with the engine metadata (version, model, step, solver statistics)."""
+    built.mbs.Assemble()
+    settings = make_settings(case.simulation, progress=progress)
+    if built.configure is not None:
+        built.configure(settings)
+    info = solve(built.mbs, case.simulation, settings, built.divergence_hint)
+    info.update(solver_statistics(built.mbs))
+    t, chans = built.read_channels()
+    meta = {"engine": "exudyn", "exudyn_version": exu.__version__, "model": model,
+            "force_path": case.simulation.force_path, "step_s": case.simulation.step_s,
+            "solver": case.simulation.solver, **built.meta, **info}
+    built.keep.clear()
+    return Result(t, chans, {}, meta)
+
+
+def solver_statistics(mbs) -> dict:
+    stats = mbs.sys["dynamicSolver"].it if "dynamicSolver" in mbs.sys else None
+    if stats is None:
+        return {}
+    return {"steps": int(stats.currentStepIndex), "newton_iterations": int(stats.newtonStepsCount),
+            "jacobian_updates": int(stats.newtonJacobiCount)}
 
 
 def make_settings(sim, progress: bool = False, newton_modified: bool = True):

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from flexland.engine.exudyn.lander_forces import add_sole_force
 from flexland.physics import contact, friction
 from flexland.physics.environment import deck_motion, wind_load
 
@@ -160,7 +161,6 @@ def wind_vectors(sea) -> tuple[np.ndarray, np.ndarray]:
 def add_deck_contact(mbs, ground_body, sole_point_m, marker_pad, deck: DeckFit,
                      gp, fp, path: str, keep: list):
     """As lander_forces.add_ground_contact, on the moving deck."""
-    from flexland.engine.exudyn.lander_forces import add_sole_force
 
     x0 = float(sole_point_m[0])
     return add_sole_force(

@@ -8,34 +8,33 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from flexland.metrics import G0  # noqa: E402
-
-# channel -> (axis label, scale from SI to the plotted unit)
-DISPLAY = {
-    "accel": ("vertical acceleration [g]", 1.0 / G0),
-    "strut_force": ("strut force [kN]", 1e-3),
-    "stroke": ("buffer stroke [mm]", 1e3),
-    "ground_force": ("footpad ground force [kN]", 1e-3),
-}
 
 
-def _label_scale(ch: str):
-    if ch in DISPLAY:
-        return DISPLAY[ch]
-    base = ch.rsplit("_", 1)[0]
-    return DISPLAY.get(base, (ch, 1.0))
+def _label_scale(results: dict, ch: str):
+    """(axis label, SI -> plotted scale) from the channel's declaration (unit as fallback)."""
+    for res in results.values():
+        spec = getattr(res, "specs", {}).get(ch)
+        if spec is not None and spec.display:
+            label, scale = spec.display
+            if spec.count:  # family member: name the member in the label
+                label = f"{label} ({ch})"
+            return label, scale
+        if ch in res.units:
+            return f"{ch} [{res.units[ch]}]", 1.0
+    return ch, 1.0
 
 
-def plot_channels(results: dict, path: str | Path, channels=("accel", "strut_force", "stroke",
-                  "ground_force"), title: str = "", t_max_s: float | None = None,
+def plot_channels(results: dict, path: str | Path, channels=(), title: str = "",
+                  t_max_s: float | None = None,
                   zoom_s: float | None = None) -> Path:
     """Overlay ``results`` ({label: Result}) channel by channel, one panel row each; with
     ``zoom_s`` a left column shows the impact window 0..zoom_s beside the whole run."""
+    channels = list(channels) or list(next(iter(results.values())).channels)[:4]
     ncol = 2 if zoom_s else 1
     fig, axes = plt.subplots(len(channels), ncol, figsize=(7.5 * (1 + 0.6 * (ncol - 1)),
                              2.1 * len(channels)), sharex="col", squeeze=False)
     for row, ch in zip(axes, channels):
-        label, scale = _label_scale(ch)
+        label, scale = _label_scale(results, ch)
         for ax in row:
             for name, res in results.items():
                 if ch in res.channels:

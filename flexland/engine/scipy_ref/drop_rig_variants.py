@@ -15,6 +15,7 @@ from types import MappingProxyType
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from flexland.errors import UserInputError
 from flexland.physics import contact, oleo
 from flexland.results import Result
 
@@ -24,8 +25,6 @@ VARIANTS = MappingProxyType({"rate_dependent_gas": MappingProxyType(
 
 def simulate_variant(case, name: str, params: dict) -> Result:
     if name not in VARIANTS:
-        from flexland.errors import UserInputError
-
         raise UserInputError(f"--variant {name!r}: expected one of {', '.join(VARIANTS)}")
     p = dict(VARIANTS[name])
     p.update(params)
@@ -67,4 +66,4 @@ def _rate_dependent_gas(case, g_static: float, g_dynamic: float, v_ref: float) -
     fg = contact.impact_force_n(x2, v2, gp)
     chans = {"accel": (fb - M * g) / M, "strut_force": fb, "stroke": s, "stroke_rate": sd,
              "ground_force": fg}
-    return Result(t, chans, {}, {"engine": "scipy", "variant": "rate_dependent_gas"})
+    return Result(t, chans, {}, {"engine": "scipy", "model": "rate_dependent_gas", "variant": "rate_dependent_gas"})

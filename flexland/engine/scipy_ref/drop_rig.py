@@ -8,6 +8,8 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from flexland.engine.scipy_ref.drop_rig_variants import VARIANTS, simulate_variant
+from flexland.errors import UserInputError
 from flexland.results import Result
 from flexland.systems import drop_rig
 
@@ -33,6 +35,18 @@ def solve_reference(case: drop_rig.DropRigCase, rtol: float = 1e-10, atol: float
     chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2, dissipated_j=d)
     meta = {"engine": "scipy", "method": method, "rtol": rtol, "wall_time_s": wall,
             "n_rhs_evaluations": int(sol.nfev)}
-    res = Result(t, chans, dict(drop_rig.CHANNEL_UNITS), meta)
+    res = Result(t, chans, {}, {"model": "rigid", **meta})
     res.meta["dense"] = sol.sol
     return res
+
+
+def simulate(case: drop_rig.DropRigCase, model: str = "rigid", progress: bool = False,
+             options: dict | None = None) -> Result:
+    """``model``: "rigid" (the DESIGN.md equations; ``options`` rtol, atol, method) or a
+    model variant of :mod:`drop_rig_variants` (``options``: its parameters)."""
+    options = dict(options or {})
+    if model == "rigid":
+        return solve_reference(case, **options)
+    if model in VARIANTS:
+        return simulate_variant(case, model, options)
+    raise UserInputError(f"--model {model!r}: the scipy engine offers rigid, {', '.join(VARIANTS)}")

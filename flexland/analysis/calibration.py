@@ -14,9 +14,11 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from flexland.case import load_case
-from flexland.engine.base import simulate
 from flexland.errors import SimulationDiverged, UserInputError
-from flexland.report import METRICS, model_metrics
+from flexland.analysis.report import model_metrics, table_metrics
+from flexland.analysis.runs import simulate
+from flexland.systems.registry import system_of
+from flexland.systems.spec import get_dotted
 
 
 @dataclass(frozen=True)
@@ -60,10 +62,13 @@ def _residuals(metrics: dict, reference: dict, keys) -> dict:
 
 
 def calibrate(case_source, parameters: list[Parameter], reference: dict, model: str = "rigid",
-              overrides: dict | None = None, metric_keys=tuple(METRICS), starts: int = 2,
+              overrides: dict | None = None, metric_keys=None, starts: int = 2,
               max_simulations: int = 60, progress: bool = True,
               lowpass_hz: float | None = None) -> CalibrationResult:
     """Fit ``parameters`` so that the model's peaks match ``reference`` ({metric: value})."""
+    nominal_case = load_case(case_source, dict(overrides or {}))
+    spec = system_of(nominal_case)
+    metric_keys = metric_keys or _table_keys(spec)
     keys = [k for k in metric_keys if reference.get(k)]
     if not keys:
         raise UserInputError("calibration: the reference has none of " + ", ".join(metric_keys))
@@ -74,7 +79,7 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
     def evaluate(values: dict) -> dict:
         count["n"] += 1
         case = load_case(case_source, {**base, **values})
-        return model_metrics(simulate(case, model=model), lowpass_hz)
+        return model_metrics(simulate(case, model=model), spec, lowpass_hz)
 
     def fun(u):
         values = {p.key: p.from_unit(x) for p, x in zip(parameters, u)}
@@ -90,9 +95,8 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
                   flush=True)
         return np.array(list(res.values()))
 
-    nominal_case = load_case(case_source, base)
-    nominal_values = {p.key: _get(nominal_case, p.key) for p in parameters}
-    nominal = _residuals(model_metrics(simulate(nominal_case, model=model), lowpass_hz),
+    nominal_values = {p.key: get_dotted(nominal_case, p.key) for p in parameters}
+    nominal = _residuals(model_metrics(simulate(nominal_case, model=model), spec, lowpass_hz),
                          reference, keys)
     rng = np.random.default_rng(0)
     x0s = [np.array([p.to_unit(np.clip(nominal_values[p.key], p.lower, p.upper))
@@ -112,11 +116,8 @@ def calibrate(case_source, parameters: list[Parameter], reference: dict, model: 
     return CalibrationResult(params, final, nominal, count["n"], history)
 
 
-def _get(case, dotted: str):
-    obj = case
-    for part in dotted.split("."):
-        obj = getattr(obj, part)
-    return obj
+def _table_keys(spec) -> tuple:
+    return tuple(m.key for m in table_metrics(spec))
 
 
 def predict(case_source, params: dict, model: str = "rigid", overrides: dict | None = None,
@@ -124,7 +125,7 @@ def predict(case_source, params: dict, model: str = "rigid", overrides: dict | N
     """Run another condition with calibrated ``params`` (no refit): (metrics, Result)."""
     case = load_case(case_source, {**(overrides or {}), **params})
     result = simulate(case, model=model)
-    return model_metrics(result, lowpass_hz), result
+    return model_metrics(result, system_of(case), lowpass_hz), result
 
 
 def reference_of(case_source) -> dict:
@@ -133,7 +134,7 @@ def reference_of(case_source) -> dict:
     ref = getattr(case, "reference", None)
     if ref is None:
         raise UserInputError(f"{case_source}: no [reference] table to calibrate against")
-    return {k: getattr(ref, k) for k in METRICS if getattr(ref, k) is not None}
+    return {k: v for k, v in ref.as_dict().items() if k in _table_keys(system_of(case))}
 
 
 def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[Parameter],
@@ -157,13 +158,15 @@ def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[P
            "predictions": {}}
     for src in prediction_cases:
         pref = reference_of(src)
-        nominal = model_metrics(simulate(load_case(src, overrides or {}), model=model), lowpass_hz)
+        case = load_case(src, overrides or {})
+        keys = _table_keys(system_of(case))
+        nominal = model_metrics(simulate(case, model=model), system_of(case), lowpass_hz)
         fitted, _ = predict(src, cal.params, model=model, overrides=overrides,
                             lowpass_hz=lowpass_hz)
         doc["predictions"][str(src)] = {
             "reference": pref,
-            "nominal": {k: nominal[k] for k in METRICS},
-            "predicted": {k: fitted[k] for k in METRICS},
+            "nominal": {k: nominal[k] for k in keys},
+            "predicted": {k: fitted[k] for k in keys},
             "nominal_relative_error": _residuals(nominal, pref, pref),
             "predicted_relative_error": _residuals(fitted, pref, pref)}
     return doc
