@@ -30,7 +30,7 @@ def _timed_run(case, model):
 
 
 def run(smoke: bool, out_dir=None) -> list[dict]:
-    from flexland.convergence import format_table, lander_peaks, mode_convergence
+    from flexland.analysis.convergence import format_table, lander_peaks, mode_convergence
 
     t_end = 0.05 if smoke else 0.5
     case = load_case(CASE, [f"simulation.end_time_s={t_end}"])

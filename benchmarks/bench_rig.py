@@ -7,8 +7,8 @@ from pathlib import Path
 
 from benchmarks.figures import fig
 from flexland.api import impact_energy_j, load_case, simulate
-from flexland.metrics import peak
-from flexland.systems.drop_rig_reference import solve_reference
+from flexland.analysis.metrics import peak
+from flexland.engine.scipy_ref.drop_rig import solve_reference
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "drop_rig.toml"
 

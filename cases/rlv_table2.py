@@ -7,8 +7,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from flexland.calibration import Parameter, calibrate_and_predict
-from flexland.report import write_calibration_report
+from flexland.analysis.calibration import Parameter, calibrate_and_predict
+from flexland.analysis.report import write_calibration_report
 
 HERE = Path(__file__).resolve().parent
 

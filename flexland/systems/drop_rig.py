@@ -92,7 +92,7 @@ CHANNELS = (
                 measured=True, display=("strut force [kN]", 1e-3)),
     ChannelSpec("stroke", "m", "buffer compression", peak=True, measured=True,
                 display=("buffer stroke [mm]", 1e3)),
-    ChannelSpec("stroke_rate", "m/s", "buffer compression rate", measured=True),
+    ChannelSpec("stroke_rate", "m/s", "buffer compression rate"),
     ChannelSpec("ground_force", "N", "vertical footpad contact force", peak=True, measured=True,
                 display=("footpad ground force [kN]", 1e-3)),
     ChannelSpec("carriage_displacement", "m", "carriage displacement, downward"),

@@ -2,8 +2,8 @@
 import pytest
 
 from flexland.api import load_case, simulate
-from flexland.calibration import Parameter, calibrate, predict
-from flexland.report import model_metrics
+from flexland.analysis.calibration import Parameter, calibrate, predict
+from flexland.analysis.report import model_metrics
 
 
 def test_calibration_recovers_hidden_orifice_area(repo):

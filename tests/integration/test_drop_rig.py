@@ -4,8 +4,8 @@ import pytest
 
 from flexland.api import impact_energy_j, load_case, simulate
 from flexland.errors import SimulationDiverged
-from flexland.metrics import peak, summarize
-from flexland.systems.drop_rig_reference import solve_reference
+from flexland.analysis.metrics import peak, summarize
+from flexland.engine.scipy_ref.drop_rig import solve_reference
 
 
 def _peaks(res):

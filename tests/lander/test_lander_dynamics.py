@@ -10,7 +10,7 @@ import pytest
 from flexland.api import impact_energy_j, run_case
 from flexland.case import load_case
 from flexland.errors import SimulationDiverged
-from flexland.metrics import G0, peak
+from flexland.analysis.metrics import G0, peak
 
 LEGS = (1, 2, 3, 4)
 

@@ -24,7 +24,7 @@ def run_flexible(repo, name, overrides=()):
 
 
 def _peaks(r, cutoff_hz=None):
-    from flexland.convergence import lander_peaks
+    from flexland.analysis.convergence import lander_peaks
 
     p = lander_peaks(r, cutoff_hz)
     return {"accel": p["peak_accel_m_s2"], "strut": p["peak_strut_force_n"],
@@ -105,7 +105,7 @@ def test_bad_part_file_is_a_one_line_error(repo):
 
 
 def test_choose_mode_count_takes_the_first_converged_count():
-    from flexland.convergence import choose_mode_count
+    from flexland.analysis.convergence import choose_mode_count
 
     rows = [{"n_modes": n, "change_strut_force_to_next": c, "change_accel_to_next": a}
             for n, c, a in ((4, 0.05, 0.001), (8, 0.004, 0.02), (12, 0.003, 0.005),
@@ -119,6 +119,6 @@ def test_auto_modes_picks_a_count_from_the_convergence_study(repo, coarse_parts)
         "leg.reduction_modes=8", "leg.auto_modes=true", "simulation.end_time_s=0.01"])
     rows = r.meta["mode_convergence"]
     assert [row["n_modes"] for row in rows] == [4, 8]  # counts above reduction_modes skipped
-    from flexland.convergence import choose_mode_count
+    from flexland.analysis.convergence import choose_mode_count
 
     assert r.meta["n_modes"] == choose_mode_count(rows)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from flexland.api import load_case, simulate
-from flexland.metrics import peak
+from flexland.analysis.metrics import peak
 from flexland.validation.diagnose import diagnose
 
 
