@@ -22,15 +22,17 @@ CASE = Path(__file__).resolve().parents[1] / "cases" / "rlv_all_legs.toml"
 
 
 def _timed_run(case, model):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     t0 = time.perf_counter()
-    r = simulate_lander(case, model=model)
+    r = simulate(case, model=model)
     return time.perf_counter() - t0, r
 
 
 def run(smoke: bool, out_dir=None) -> list[dict]:
-    from flexland.analysis.convergence import format_table, lander_peaks, mode_convergence
+    from flexland.analysis.convergence import format_table, mode_convergence
+    from flexland.analysis.metrics import headline_metrics
+    from flexland.systems.rlv_lander import SYSTEM
 
     t_end = 0.05 if smoke else 0.5
     case = load_case(CASE, [f"simulation.end_time_s={t_end}"])
@@ -39,7 +41,7 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     t_rigid, rigid = _timed_run(case, "rigid")
     t_flex, flex = _timed_run(case, "flexible")
     ratio = t_flex / t_rigid
-    pr, pf = lander_peaks(rigid), lander_peaks(flex)
+    pr, pf = headline_metrics(rigid, SYSTEM), headline_metrics(flex, SYSTEM)
     impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2
     e_err = float(np.max(np.abs(flex.channels["energy_error"]))) / impact
     figures = [
@@ -58,17 +60,17 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
         fig("lander_flexible_vs_rigid_peak_strut_force", pf["peak_strut_force_n"]
             / pr["peak_strut_force_n"] - 1, "-",
             "flexible / rigid - 1, peak buffer axial force of leg 1 (raw samples)", None, "accuracy"),
-        fig("lander_flexible_vs_rigid_peak_accel", pf["peak_accel_m_s2"] / pr["peak_accel_m_s2"] - 1,
+        fig("lander_flexible_vs_rigid_peak_accel", pf["peak_accel_g"] / pr["peak_accel_g"] - 1,
             "-", "flexible / rigid - 1, peak vehicle acceleration (raw samples)", None, "accuracy"),
     ]
     if not smoke:
         rows = mode_convergence(load_case(CASE, []))
         last = rows[-2]
         figures.append(fig(
-            "lander_mode_convergence_last_change", max(last["change_strut_force_to_next"],
-                                                       last["change_accel_to_next"]), "-",
+            "lander_mode_convergence_last_change", max(last["change_peak_strut_force_n_to_next"],
+                                                       last["change_peak_accel_g_to_next"]), "-",
             "relative change of peak strut load / accel from 16 to 24 CB modes per part; "
-            "table:\n" + format_table(rows), "< 0.01", "accuracy", {"max": 0.01}))
+            "table:\n" + format_table(rows, SYSTEM), "< 0.01", "accuracy", {"max": 0.01}))
         for row in rows:
             figures.append(fig(f"lander_flexible_wall_s.modes_{row['n_modes']}",
                                row["wall_time_s"], "s",

@@ -147,7 +147,8 @@ def calibrate_and_predict(calibration_case, prediction_cases, parameters: list[P
     cal = calibrate(calibration_case, parameters, ref, model=model, overrides=overrides,
                     starts=starts, max_simulations=max_simulations, progress=progress,
                     lowpass_hz=lowpass_hz)
-    doc = {"model": model, "calibration_case": str(calibration_case), "lowpass_hz": lowpass_hz,
+    doc = {"model": model, "system": system_of(load_case(calibration_case)).name,
+           "calibration_case": str(calibration_case), "lowpass_hz": lowpass_hz,
            "parameters": [{"key": p.key, "lower": p.lower, "upper": p.upper,
                            "meaning": p.meaning, "fitted": cal.params[p.key]} for p in parameters],
            "calibration": {"reference": ref, "nominal_relative_error": cal.nominal_residuals,

@@ -6,6 +6,7 @@ from pathlib import Path
 from flexland.analysis.metrics import headline_metrics
 from flexland.analysis.plots import plot_channels
 from flexland.results import Result, write_json
+from flexland.systems.registry import get_system
 
 def model_metrics(result: Result, spec, lowpass_hz: float | None = None) -> dict:
     """The spec's headline metrics of one run (leg No. 1 for landers) with their times and
@@ -124,8 +125,9 @@ def write_report(out_dir: str | Path, doc: dict, results: dict, spec, *, title: 
     return path
 
 
-def write_calibration_report(out_dir: str | Path, doc: dict, spec) -> Path:
+def write_calibration_report(out_dir: str | Path, doc: dict) -> Path:
     """report.md + calibration.json for a calibrate-on-one / predict-the-others study."""
+    spec = get_system(doc["system"])
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "calibration.json", doc)

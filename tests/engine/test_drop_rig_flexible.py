@@ -7,8 +7,8 @@ import pytest
 
 from flexland.api import load_case
 from flexland.engine.exudyn._fem_testing import BeamSpec, make_beam_body
-from flexland.engine.exudyn.drop_rig import simulate_drop_rig
-from flexland.engine.exudyn.drop_rig_flexible import part_to_global_rotation, simulate_drop_rig_flexible
+from flexland.engine.base import simulate
+from flexland.engine.exudyn.drop_rig_flexible import part_to_global_rotation
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "drop_rig.toml"
 
@@ -21,20 +21,20 @@ def case():
 
 @pytest.fixture(scope="module")
 def rigid(case):
-    return simulate_drop_rig(case)
+    return simulate(case)
 
 
 @pytest.fixture(scope="module")
 def stiff_light(case):
     """The 1 m bar made 100x stiffer and ~800x lighter (16 g): the rigid limit after touchdown."""
     body = make_beam_body(BeamSpec(n_elements=(8, 2, 2), n_eigen_modes=4, youngs_modulus_pa=2.1e13, density_kg_m3=10.0))
-    return simulate_drop_rig_flexible(case, body=body)
+    return simulate(case, "flexible", options={"body": body})
 
 
 @pytest.fixture(scope="module")
 def steel(case):
     body = make_beam_body(BeamSpec(n_elements=(8, 2, 2), n_eigen_modes=4))
-    return simulate_drop_rig_flexible(case, body=body)
+    return simulate(case, "flexible", options={"body": body})
 
 
 def test_rotation_turns_part_axis_down():

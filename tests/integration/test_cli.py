@@ -16,7 +16,7 @@ def test_run_writes_result_summary_figure(tmp_path, repo):
     r = flexland("run", str(repo / "cases/drop_rig.toml"), "--out", str(out))
     assert r.returncode == 0, r.stderr
     summary = json.loads((out / "summary.json").read_text())
-    assert 2.9 < summary["peak_accel_g"] < 3.3
+    assert 2.9 < summary["metrics"]["peak_accel_g"] < 3.3
     assert summary["peaks"]["stroke"]["unit"] == "m"
     assert summary["energy"]["relative_error"] < 5e-3
     header = (out / "result.csv").read_text().splitlines()[0].split(",")

@@ -6,6 +6,7 @@ from flexland.api import impact_energy_j, load_case, simulate
 from flexland.errors import SimulationDiverged
 from flexland.analysis.metrics import peak, summarize
 from flexland.engine.scipy_ref.drop_rig import solve_reference
+from flexland.systems.drop_rig import SYSTEM
 
 
 def _peaks(res):
@@ -60,8 +61,8 @@ def test_python_and_symbolic_paths_agree(repo):
 
 def test_nominal_response_as_designed(repo):
     case = load_case(repo / "cases/drop_rig.toml")
-    s = summarize(simulate(case), impact_energy_j(case))
-    assert 2.9 < s["peak_accel_g"] < 3.3  # DESIGN.md: about 3.1 g a few ms after touchdown
+    s = summarize(simulate(case), SYSTEM, case)
+    assert 2.9 < s["metrics"]["peak_accel_g"] < 3.3  # DESIGN.md: about 3.1 g a few ms after touchdown
     assert s["peaks"]["accel"]["time_s"] < 0.01
     assert 0.125 < s["peaks"]["stroke"]["value"] < 0.14  # about 133 mm near 0.19 s
     assert 0.17 < s["peaks"]["stroke"]["time_s"] < 0.21

@@ -7,10 +7,10 @@ from flexland.case import load_case
 
 
 def _run(repo, name, overrides=()):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     case = load_case(repo / "cases" / f"{name}.toml", list(overrides))
-    return case, simulate_lander(case)
+    return case, simulate(case)
 
 
 @pytest.fixture(scope="session")

@@ -90,41 +90,41 @@ def test_two_two_pairs(two_two_run):
 
 
 def test_halving_the_step_changes_impact_peaks_below_1_percent(repo):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     peaks = []
     for h in (1e-4, 5e-5):
         case = load_case(repo / "cases" / "rlv_all_legs.toml",
                          [f"simulation.step_s={h}", f"simulation.output_step_s={h}",
                           "simulation.end_time_s=0.04"])
-        r = simulate_lander(case)
+        r = simulate(case)
         peaks.append([_peak(r, "accel"), _peak(r, "strut_force_1"), r["stroke_1"][-1]])
     coarse, fine = np.array(peaks)
     assert np.all(np.abs(coarse / fine - 1) < 0.01), (coarse, fine)
 
 
 def test_symbolic_and_python_force_paths_agree(repo):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     out = {}
     for path in ("symbolic", "python"):
         case = load_case(repo / "cases" / "rlv_1_2_1.toml",
                          [f"simulation.force_path={path}", "simulation.end_time_s=0.01"])
-        out[path] = simulate_lander(case)
+        out[path] = simulate(case)
     for name in ("strut_force_1", "ground_force_1", "stroke_1", "accel"):
         a, b = out["symbolic"][name], out["python"][name]
         assert np.max(np.abs(a - b)) <= 1e-6 * np.max(np.abs(b)) + 1e-12, name
 
 
 def test_divergence_raises_with_time_and_cause(repo):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     case = load_case(repo / "cases" / "rlv_all_legs.toml",
                      ["simulation.step_s=1e-2", "simulation.output_step_s=1e-2",
                       "simulation.end_time_s=0.2", "ground.stiffness_n_m_r=1e13",
                       "ground.max_damping_n_s_m=0"])
     with pytest.raises(SimulationDiverged) as err:
-        simulate_lander(case)
+        simulate(case)
     msg = str(err.value)
     assert "t = " in msg and "likely cause" in msg and "\n" not in msg
 
@@ -138,7 +138,7 @@ def test_cases_smoke_run_through_api(repo, tmp_path, name):
     for key in ("accel", "strut_force_1", "stroke_1", "ground_force_1", "strut_force", "stroke"):
         assert key in saved["peaks"]
     assert saved["energy"]["relative_error"] < 0.02
-    assert summary["peak_accel_g"] > 0.3
+    assert summary["metrics"]["peak_accel_g"] > 0.3
 
 
 def test_stability_margin_channel(all_legs_run, one_two_one_run):

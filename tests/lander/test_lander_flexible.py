@@ -17,17 +17,18 @@ FAST = ["leg.reduction_modes=8", "leg.n_modes=8"]
 
 
 def run_flexible(repo, name, overrides=()):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     case = load_case(repo / "cases" / f"{name}.toml", list(overrides))
-    return case, simulate_lander(case, model="flexible")
+    return case, simulate(case, model="flexible")
 
 
 def _peaks(r, cutoff_hz=None):
-    from flexland.analysis.convergence import lander_peaks
+    from flexland.analysis.metrics import G0, headline_metrics
+    from flexland.systems.rlv_lander import SYSTEM
 
-    p = lander_peaks(r, cutoff_hz)
-    return {"accel": p["peak_accel_m_s2"], "strut": p["peak_strut_force_n"],
+    p = headline_metrics(r, SYSTEM, cutoff_hz)
+    return {"accel": p["peak_accel_g"] * G0, "strut": p["peak_strut_force_n"],
             "stroke": p["max_stroke_m"]}
 
 
@@ -66,7 +67,7 @@ def test_flexible_all_legs_is_symmetric_and_conserves_energy(flex_all_legs):
 
 
 def test_very_stiff_flexible_legs_reproduce_the_rigid_peaks(repo, coarse_parts, flex_all_legs):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
     _, soft = flex_all_legs
     case, stiff = run_flexible(repo, "rlv_all_legs", coarse_parts + FAST + [
@@ -75,7 +76,7 @@ def test_very_stiff_flexible_legs_reproduce_the_rigid_peaks(repo, coarse_parts, 
     masses = {k: stiff.meta["part_masses_kg"][k] for k in ("strut", "aux_beam")}
     rigid_case = dataclasses.replace(case, leg=dataclasses.replace(
         case.leg, strut_mass_kg=masses["strut"], aux_beam_mass_kg=masses["aux_beam"]))
-    rigid = simulate_lander(rigid_case)
+    rigid = simulate(rigid_case)
     # in the band a drop test measures (200 Hz, Gaussian): at h = 1e-4 s the x1000 parts' modes
     # (tens of kHz) are unresolved, their raw-sample spikes are discretisation content
     p_stiff, p_rigid, p_soft = (_peaks(r, 200.0) for r in (stiff, rigid, soft))
@@ -93,7 +94,7 @@ def test_cases_smoke_run_flexible(repo, tmp_path, coarse_parts, name):
     assert (tmp_path / "result.csv").is_file()
     for key in ("accel", "strut_force_1", "stroke_1", "ground_force_1", "energy_strain"):
         assert key in result.channels and np.all(np.isfinite(result.channels[key]))
-    assert summary["peak_accel_g"] > 0.3
+    assert summary["metrics"]["peak_accel_g"] > 0.3
 
 
 def test_bad_part_file_is_a_one_line_error(repo):
@@ -107,7 +108,7 @@ def test_bad_part_file_is_a_one_line_error(repo):
 def test_choose_mode_count_takes_the_first_converged_count():
     from flexland.analysis.convergence import choose_mode_count
 
-    rows = [{"n_modes": n, "change_strut_force_to_next": c, "change_accel_to_next": a}
+    rows = [{"n_modes": n, "change_peak_strut_force_n_to_next": c, "change_peak_accel_g_to_next": a}
             for n, c, a in ((4, 0.05, 0.001), (8, 0.004, 0.02), (12, 0.003, 0.005),
                             (16, 0.001, 0.001), (24, None, None))]
     assert choose_mode_count(rows) == 12

@@ -20,9 +20,9 @@ def _land(repo, *ov):
 
 
 def _run(case):
-    from flexland.engine.exudyn.rlv_lander import simulate_lander
+    from flexland.analysis.runs import simulate
 
-    return simulate_lander(case)
+    return simulate(case)
 
 
 def test_sea_case_loads_with_paper_reference(repo):
