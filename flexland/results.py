@@ -32,7 +32,8 @@ class ChannelSpec:
     accelerometer in free fall reads -1 g; forces and strokes read 0), used when a record
     is extended to before touchdown. ``peak``: summary.json lists its peak. ``measured``:
     a drop test instruments it (campaign data may hold it). ``display``: (axis label,
-    scale from SI) for figures."""
+    scale from SI) for figures. ``models``: the models that write it (empty: all);
+    ``when``: a dotted bool case key that must be true for it to be written."""
 
     name: str
     unit: str
@@ -42,6 +43,8 @@ class ChannelSpec:
     peak: bool = False
     measured: bool = False
     display: tuple = ()
+    models: tuple = ()  # models that write it (empty: every model)
+    when: str = ""  # written only under this case condition (e.g. "sea.enabled"), else always
 
     def members(self) -> tuple:
         if self.count <= 0:

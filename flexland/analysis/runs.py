@@ -1,11 +1,17 @@
-"""The simulate call every layer above the engines uses: the engine run, with the flexible
-model's Craig-Bampton mode count chosen by convergence first when the case asks for it
-(the spec's ``auto_modes_key``; :mod:`flexland.analysis.convergence`)."""
+"""Runs as every layer above the engines makes them: :func:`simulate` (the engine run, with
+the flexible model's Craig-Bampton mode count chosen by convergence first when the case
+asks for it: the spec's ``auto_modes_key``) and :func:`run_case` (load, simulate,
+summarise, write the output folder)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 from flexland.analysis.convergence import resolve_auto_modes
+from flexland.analysis.metrics import summarize
+from flexland.analysis.plots import plot_channels
+from flexland.case import load_case
 from flexland.engine.base import simulate as engine_simulate
-from flexland.results import Result
+from flexland.results import Result, write_json
 from flexland.systems.registry import system_of
 
 
@@ -20,3 +26,35 @@ def simulate(case, model: str = "rigid", engine: str = "exudyn", progress: bool 
     if rows is not None:
         result.meta["mode_convergence"] = rows
     return result
+
+
+def impact_energy_j(case) -> float:
+    """Kinetic energy at touchdown: the scale of a case's energy-balance error."""
+    return float(system_of(case).impact_energy_j(case))
+
+
+def as_case(case_or_path, overrides=()):
+    return case_or_path if hasattr(case_or_path, "system") else load_case(case_or_path, overrides)
+
+
+def run_case(case_or_path, model: str = "rigid", overrides=(), out_dir: str | Path | None = None,
+             progress: bool = False, engine: str = "exudyn") -> tuple[Result, dict]:
+    """Load (if needed), simulate and summarise a case; write result.csv (+ result.json
+    sidecar), summary.json, the resolved case and a figure to ``out_dir`` when given.
+    Returns (result, summary)."""
+    case = as_case(case_or_path, overrides)
+    spec = system_of(case)
+    result = simulate(case, model=model, engine=engine, progress=progress)
+    summary = summarize(result, spec, case)
+    summary.update({"case": case.name, "system": spec.name, "model": model,
+                    "wall_time_s": result.meta.get("wall_time_s"),
+                    "engine": {k: v for k, v in result.meta.items() if k != "dense"}})
+    if out_dir is not None:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        result.save(out)
+        write_json(out / "summary.json", summary)
+        chans = [c for c in spec.plot_channels if c in result.channels]
+        plot_channels({f"{case.name} ({model})": result}, out / "channels.png", chans,
+                      title=f"{case.name}: {model} model")
+    return result, summary

@@ -85,6 +85,7 @@ class DropRigCase:
 
 # --- channels -------------------------------------------------------------------------
 _G_DISPLAY = ("vertical acceleration [g]", 1.0 / G0)
+_MECH = ("rigid", "flexible")  # full rig models; the scipy gas variant writes the buffer channels only
 CHANNELS = (
     ChannelSpec("accel", "m/s^2", "carriage vertical acceleration, positive up", free_fall_g=-1.0,
                 peak=True, measured=True, display=_G_DISPLAY),
@@ -95,14 +96,16 @@ CHANNELS = (
     ChannelSpec("stroke_rate", "m/s", "buffer compression rate"),
     ChannelSpec("ground_force", "N", "vertical footpad contact force", peak=True, measured=True,
                 display=("footpad ground force [kN]", 1e-3)),
-    ChannelSpec("carriage_displacement", "m", "carriage displacement, downward"),
-    ChannelSpec("footpad_displacement", "m", "footpad displacement, downward (= ground penetration)"),
-    ChannelSpec("end_b_displacement", "m", "flexible: buffer-side end of the structure, downward"),
-    ChannelSpec("structure_compression", "m", "flexible: carriage minus buffer-side end displacement"),
-    ChannelSpec("energy_kinetic", "J", "kinetic energy of all masses (and the flexible structure)"),
-    ChannelSpec("energy_potential", "J", "gravity + gas + end stop + ground elastic + structure strain"),
-    ChannelSpec("energy_dissipated", "J", "orifice + seal + ground damping + structural damping work"),
-    ChannelSpec("energy_error", "J", "total energy minus its initial value"),
+    ChannelSpec("carriage_displacement", "m", "carriage displacement, downward", models=_MECH),
+    ChannelSpec("footpad_displacement", "m", "footpad displacement, downward (= ground penetration)", models=_MECH),
+    ChannelSpec("end_b_displacement", "m", "flexible: buffer-side end of the structure, downward",
+                models=("flexible",)),
+    ChannelSpec("structure_compression", "m", "flexible: carriage minus buffer-side end displacement",
+                models=("flexible",)),
+    ChannelSpec("energy_kinetic", "J", "kinetic energy of all masses (and the flexible structure)", models=_MECH),
+    ChannelSpec("energy_potential", "J", "gravity + gas + end stop + ground elastic + structure strain", models=_MECH),
+    ChannelSpec("energy_dissipated", "J", "orifice + seal + ground damping + structural damping work", models=_MECH),
+    ChannelSpec("energy_error", "J", "total energy minus its initial value", models=_MECH),
 )
 CHANNEL_UNITS = {c.name: c.unit for c in CHANNELS}
 
@@ -231,6 +234,8 @@ SYSTEM = SystemSpec(
     limits=BUFFER_LIMITS,
     impact_energy_j=initial_energy_j,
     gravity_key="drop.gravity_m_s2",
+    default_case="drop_rig",
+    part_keys=("structure.part",),
     energy_tolerance=0.005,
     energy_tolerances={"flexible": 0.02},
     smoke_overrides={"simulation.end_time_s": 0.05},

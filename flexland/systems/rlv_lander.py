@@ -287,7 +287,7 @@ CHANNELS = (
     ChannelSpec("strut_force", "N", "buffer axial force of leg i, compression positive",
                 count=N_LEGS, peak=True, measured=True, display=("strut force [kN]", 1e-3)),
     ChannelSpec("strut_gauge_force", "N", "flexible: main-strut axial force at mid-length of leg i "
-                "(strain gauges), compression positive", count=N_LEGS),
+                "(strain gauges), compression positive", count=N_LEGS, models=("flexible",)),
     ChannelSpec("stroke", "m", "buffer compression of leg i", count=N_LEGS, peak=True, measured=True,
                 display=("buffer stroke [mm]", 1e3)),
     ChannelSpec("stroke_rate", "m/s", "buffer compression rate of leg i", count=N_LEGS),
@@ -300,15 +300,20 @@ CHANNELS = (
     ChannelSpec("vehicle_tilt", "rad", "angle of the rocket axis from the vertical"),
     ChannelSpec("stability_margin", "m", "Sec. 4.3: body CG projection to the nearest pad-to-pad "
                 "line (horizontal projections, i.e. along gravity)"),
-    ChannelSpec("deck_heave", "m", "sea: deck heave h(t) - h(0) at the pitch axis (x = 0)"),
-    ChannelSpec("deck_pitch", "rad", "sea: deck pitch theta(t), z_deck = h + theta x"),
-    ChannelSpec("vehicle_downwind_displacement", "m", "sea: body CG displacement along the wind"),
+    ChannelSpec("deck_heave", "m", "sea: deck heave h(t) - h(0) at the pitch axis (x = 0)",
+                when="sea.enabled"),
+    ChannelSpec("deck_pitch", "rad", "sea: deck pitch theta(t), z_deck = h + theta x",
+                when="sea.enabled"),
+    ChannelSpec("vehicle_downwind_displacement", "m", "sea: body CG displacement along the wind",
+                when="sea.enabled"),
     ChannelSpec("energy_kinetic", "J", "kinetic energy of all bodies"),
     ChannelSpec("energy_potential", "J", "gravity + gas + end stops + ground elastic"),
     ChannelSpec("energy_dissipated", "J", "orifice + seal + ground damping + footpad friction "
                 "(+ modal damping)"),
-    ChannelSpec("energy_strain", "J", "elastic strain energy of the flexible parts (flexible)"),
-    ChannelSpec("energy_flexible_kinetic", "J", "kinetic energy of the FFRF parts (flexible)"),
+    ChannelSpec("energy_strain", "J", "elastic strain energy of the flexible parts",
+                models=("flexible",)),
+    ChannelSpec("energy_flexible_kinetic", "J", "kinetic energy of the FFRF parts",
+                models=("flexible",)),
     ChannelSpec("energy_error", "J", "total energy minus its initial value"),
 )
 CHANNEL_UNITS = {n: c.unit for c in CHANNELS for n in c.members()}
@@ -341,6 +346,8 @@ SYSTEM = SystemSpec(
     limits=BUFFER_LIMITS,
     impact_energy_j=initial_energy_j,
     gravity_key="touchdown.gravity_m_s2",
+    default_case="rlv_all_legs",
+    part_keys=("leg.strut_part", "leg.aux_beam_part"),
     energy_tolerance=0.01,
     energy_tolerances={"flexible": 0.02},
     smoke_overrides={"simulation.end_time_s": 0.04},

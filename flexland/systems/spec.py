@@ -127,6 +127,8 @@ class SystemSpec:
     campaign_conditions: Mapping[str, tuple] = field(default_factory=dict)  # key -> values
     causes: Mapping[str, CauseModel] = field(default_factory=dict)
     cause_notes: Mapping[str, str] = field(default_factory=dict)  # id -> why not applicable
+    default_case: str = ""  # case name in cases/ (or embedded) that exercises the system
+    part_keys: tuple = ()  # dotted keys naming FE part files (tests may coarsen their meshes)
     mode_count_key: str = ""  # dotted key of the flexible model's CB mode count, if any
     mode_count_max_key: str = ""  # dotted key of the largest mode count the cache holds
     convergence_metrics: tuple = ()  # headline keys judged by the mode convergence (default: table)
@@ -169,6 +171,14 @@ class SystemSpec:
     def measured_channels(self) -> tuple:
         """Channels a drop test instruments (accelerometer, load cells, stroke gauge)."""
         return tuple(n for c in self.channels if c.measured for n in c.members())
+
+    def expected_channels(self, model: str, case) -> tuple:
+        """Member names a run of ``model`` on ``case`` must write (declared, for that model,
+        and their ``when`` condition true)."""
+        return tuple(n for c in self.channels
+                     if (not c.models or model in c.models)
+                     and (not c.when or bool(get_dotted(case, c.when)))
+                     for n in c.members())
 
     def role(self, role: str) -> str | None:
         return self.roles.get(role)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import exudyn as exu
 import exudyn.itemInterface as ei
-import numpy as np
 
 from flexland.engine.exudyn import runner
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function

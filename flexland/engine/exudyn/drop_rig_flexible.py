@@ -34,7 +34,6 @@ from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function
 from flexland.errors import UserInputError
 from flexland.physics import contact, oleo
-from flexland.results import Result
 from flexland.systems import drop_rig
 
 DIVERGENCE_HINT = ("likely cause: a stiffness or step size out of range (end stop / ground stiffness "
