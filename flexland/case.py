@@ -5,12 +5,19 @@ schema as nested frozen dataclasses whose fields carry SI units in their names a
 their metadata (:func:`quantity`). Every value, from the file or from a ``--set`` override,
 passes the same checks: unknown key (with a "did you mean"), missing key, wrong type,
 non-finite or out-of-bounds value, and cross-field checks (``validate()`` on a section).
+
+A case file may say ``extends = "parent.toml"`` (relative to itself, or a case name) and hold
+only what differs: tables deep-merge over the parent's, arrays and scalars replace, chains of
+any depth work, and ``--set`` overrides apply after the merge (:func:`resolve_case_raw`).
+:func:`resolved_case_toml` writes the whole loaded case back as TOML.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 import difflib
 import math
+import os
 import tomllib
 import types
 import typing
@@ -143,8 +150,6 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 def apply_overrides(raw: dict, overrides: dict[str, Any] | list[str] | tuple = ()) -> dict:
     """Return a copy of ``raw`` with dotted-key overrides set (validated later with the rest)."""
-    import copy
-
     raw = copy.deepcopy(raw)
     items = overrides.items() if isinstance(overrides, dict) else map(parse_override, overrides)
     for key, value in items:
@@ -158,14 +163,35 @@ def apply_overrides(raw: dict, overrides: dict[str, Any] | list[str] | tuple = (
     return raw
 
 
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
 def read_toml(path: str | Path) -> dict:
+    """A TOML file as a dict; every failure is one ``UserInputError`` line naming the file."""
     path = Path(path)
     if not path.is_file():
         raise UserInputError(f"{path}: file not found")
     try:
-        return tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"{path}: not valid TOML: {exc}") from None
+        data = path.read_bytes()
+    except OSError as exc:
+        raise UserInputError(f"{path}: cannot read: {_one_line(exc.strerror or exc)}") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise UserInputError(f"{path}: byte 0x{data[exc.start]:02x} at offset {exc.start}: "
+                             "expected a UTF-8 text (TOML) file") from None
+    try:
+        return tomllib.loads(text)
+    except (ValueError, RecursionError) as exc:  # TOMLDecodeError, >4300-digit integers, deep nesting
+        raise UserInputError(f"{path}: not valid TOML: {_one_line(exc)}") from None
+
+
+def _case_name_candidates(name: str) -> list[Path]:
+    """Where a case *name* is looked up: the working directory's ``cases/``, then the
+    embedded defaults."""
+    return [base / f"{name}.toml"
+            for base in (Path.cwd() / "cases", Path(__file__).parent / "data" / "cases")]
 
 
 def resolve_case_path(name_or_path: str | Path) -> Path:
@@ -173,31 +199,145 @@ def resolve_case_path(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return p
-    for base in (Path.cwd() / "cases", Path(__file__).parent / "data" / "cases"):
-        candidate = base / f"{p.name}.toml"
+    for candidate in _case_name_candidates(p.name):
         if candidate.is_file():
             return candidate
     raise UserInputError(f"case {str(name_or_path)!r}: no such file or case name")
 
 
-def load_case(source: str | Path | dict, overrides: dict | list[str] | tuple = ()):
-    """Load a case (path, case name, or raw dict) with overrides, as its system's dataclass."""
-    from flexland.systems import case_class_for
+# --- inheritance: ``extends = "parent.toml"`` --------------------------------------------
+EXTENDS_KEY = "extends"
 
+
+def merge_tables(parent: dict, child: dict) -> dict:
+    """Deep merge, returning a new dict: child keys override parent keys, a table present in
+    both merges recursively, arrays and scalars (and a table meeting a non-table) replace."""
+    out = copy.deepcopy(parent)
+    for key, value in child.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_tables(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _extends_target(value: Any, where: str, base_dir: Path) -> Path:
+    """The parent file named by ``extends = value`` in ``where`` (resolved, existing)."""
+    expected = "expected a case file path (relative to the file saying it) or a case name"
+    if not isinstance(value, str) or not value.strip():
+        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: {expected}")
+    p = Path(value)
+    if p.suffix == ".toml" or len(p.parts) > 1:
+        candidates, what = [base_dir / p], "no such file"
+    else:                                      # a case name: beside the file, then like load_case
+        candidates, what = [base_dir / f"{value}.toml", *_case_name_candidates(value)], \
+            "no such file or case name"
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate.resolve()
+    looked = ", ".join(str(c) for c in candidates)
+    raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: {what} "
+                         f"(looked for {looked}); {expected}")
+
+
+def _resolve_extends(raw: dict, where: str, base_dir: Path, chain: tuple[Path, ...],
+                     shown_from: Path) -> dict:
+    """``raw`` merged over its ``extends`` chain, without the ``extends`` key."""
+    if EXTENDS_KEY not in raw:
+        return copy.deepcopy(raw)
+    child = {k: v for k, v in raw.items() if k != EXTENDS_KEY}
+    value = raw[EXTENDS_KEY]
+    parent_path = _extends_target(value, where, base_dir)
+    if parent_path in chain:
+        names = [os.path.relpath(p, shown_from) for p in chain[chain.index(parent_path):]]
+        cycle = " -> ".join([*names, os.path.relpath(parent_path, shown_from)])
+        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: cycle {cycle}; "
+                             "expected a chain that ends in a file without 'extends'")
+    parent = _resolve_extends(read_toml(parent_path), str(parent_path), parent_path.parent,
+                              (*chain, parent_path), shown_from)
+    return merge_tables(parent, child)
+
+
+def resolve_case_raw(source: str | Path | dict) -> tuple[dict, str, Path]:
+    """A case source (path, case name or raw dict) as ``(raw, where, base_dir)``.
+
+    ``raw`` is the case table with its ``extends`` chain merged in (:func:`merge_tables`) and
+    no ``extends`` key; ``where`` names the source in messages; ``base_dir`` is the directory
+    of the case file (the working directory for a dict), from which its relative paths --
+    ``extends`` and any part-file paths, including those inherited from a parent --
+    resolve. A parent's ``extends`` resolves from the parent's own directory.
+    """
     if isinstance(source, dict):
-        raw, where = source, "<case>"
-        base_dir = Path.cwd()
+        where, base_dir, chain = "<case>", Path.cwd(), ()
+        raw = source
     else:
         path = resolve_case_path(source)
-        raw, where = read_toml(path), str(path)
-        base_dir = path.resolve().parent
+        where, base_dir = str(path), path.resolve().parent
+        chain = (path.resolve(),)
+        raw = read_toml(path)
+    return _resolve_extends(raw, where, base_dir, chain, base_dir), where, base_dir
+
+
+def load_case(source: str | Path | dict, overrides: dict | list[str] | tuple = ()):
+    """Load a case (path, case name, or raw dict) with overrides, as its system's dataclass.
+
+    ``extends`` is merged first (:func:`resolve_case_raw`), then the overrides are applied."""
+    from flexland.systems import case_class_for
+
+    raw, where, base_dir = resolve_case_raw(source)
     raw = apply_overrides(raw, overrides)
     system = raw.get("system")
     if system is None:
         raise UserInputError(f"{where}: missing key 'system'")
+    if not isinstance(system, str):
+        raise UserInputError(f"{where}: key 'system' = {system!r}: expected a string (a system name)")
     cls = case_class_for(system, where)
     case = build_dataclass(cls, raw, where)
     return dataclasses.replace(case, source_dir=str(base_dir)) if hasattr(case, "source_dir") else case
+
+
+# --- the resolved case as TOML ----------------------------------------------------------
+LOADER_KEYS = ("source_dir",)          # set by load_case, never written
+RESOLVED_NAME = "case.resolved.toml"
+
+
+def _plain(value: Any, top: bool = False) -> Any:
+    """Dataclasses -> dicts (``None`` fields omitted), tuples -> lists."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        out = {}
+        for f in dataclasses.fields(value):
+            v = getattr(value, f.name)
+            if v is None or (top and f.name in LOADER_KEYS):
+                continue
+            out[f.name] = _plain(v)
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def resolved_case_toml(case) -> str:
+    """The whole case -- every key, defaults and inherited values included -- as TOML text.
+
+    Loading the text from a file in the case's own directory gives back an equal case
+    (relative paths in it resolve from there)."""
+    import tomli_w
+
+    name, system = getattr(case, "name", "?"), getattr(case, "system", "?")
+    header = (f"# Resolved case '{name}' (system '{system}'): every key, defaults and inherited "
+              "values included, as loaded by flexland; relative paths are from the case's directory\n")
+    return header + tomli_w.dumps(_plain(case, top=True))
+
+
+def write_resolved_case(case, out_dir: str | Path) -> Path:
+    """Write ``out_dir/case.resolved.toml`` atomically (``.partial`` then rename)."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    final = out_dir / RESOLVED_NAME
+    partial = final.with_name(final.name + ".partial")
+    partial.write_text(resolved_case_toml(case), encoding="utf-8")
+    os.replace(partial, final)
+    return final
 
 
 def case_to_dict(case) -> dict:
