@@ -2,7 +2,7 @@
 drop-like setup, mesh-size independence of the per-step cost, Newton iterations, and the
 accuracy of the reduced body (static deflection vs the full FE model, cantilever frequency).
 
-Setup (``flexland.engine.exudyn.ffrf_testmodels.build_drop``): a vertical steel bar 1 m x 40 x 40
+Setup (``tests.support.ffrf_testmodels.build_drop``): a vertical steel bar 1 m x 40 x 40
 mm (12.6 kg, 6 static + 8 fixed-interface modes) with a 100 kg carriage fixed on its top
 interface falls at 2 m/s onto a Hertz contact (1e9 N/m^1.5) at its bottom interface;
 generalized-alpha (rho_inf 0.8), modified Newton keeping the Jacobian, h = 1e-4 s. The rigid
@@ -14,11 +14,11 @@ from benchmarks.figures import fig  # noqa: E402
 
 import numpy as np
 
-from flexland.engine.exudyn._fem_testing import BeamSpec, full_static_rbe2, make_beam_body
 from flexland.engine.exudyn.ffrf import prepare_flexible_body
-from flexland.engine.exudyn.ffrf_testmodels import (DropSetup, build_cantilever, build_drop,
-                                                    cantilever_free_vibration, marker_position, run_dynamic,
-                                                    solve_static)
+from tests.support.fem_testing import BeamSpec, full_static_rbe2, make_beam_body
+from tests.support.ffrf_testmodels import (DropSetup, build_cantilever, build_drop,
+                                           cantilever_free_vibration, marker_position, run_dynamic,
+                                           solve_static)
 
 STEP_S = 1e-4
 
@@ -51,7 +51,7 @@ def _rig_figures(smoke: bool, beam_body, repeats: int) -> list[dict]:
 
     from flexland.api import load_case
     from flexland.engine.exudyn.drop_rig_flexible import load_structure
-    from flexland.engine.exudyn.ffrf_testmodels import drop_rig_statistics
+    from tests.support.ffrf_testmodels import drop_rig_statistics
 
     case = load_case(Path(__file__).resolve().parents[1] / "cases" / "drop_rig.toml")
     case = dataclasses.replace(case, simulation=dataclasses.replace(case.simulation,

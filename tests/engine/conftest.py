@@ -4,7 +4,7 @@ import pytest
 
 pytest.importorskip("exudyn")
 
-from flexland.engine.exudyn._fem_testing import BeamSpec, make_beam_body  # noqa: E402
+from tests.support.fem_testing import BeamSpec, make_beam_body  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from flexland.api import load_case
-from flexland.engine.exudyn._fem_testing import BeamSpec, make_beam_body
 from flexland.engine.exudyn.drop_rig import simulate_drop_rig
 from flexland.engine.exudyn.drop_rig_flexible import part_to_global_rotation, simulate_drop_rig_flexible
+from tests.support.fem_testing import BeamSpec, make_beam_body
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "drop_rig.toml"
 

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from flexland.engine.exudyn.ffrf_testmodels import (DropSetup, build_drop, build_free_body,
-                                                    cantilever_free_vibration, run_dynamic, solve_dynamic_history)
+from tests.support.ffrf_testmodels import (DropSetup, build_drop, build_free_body,
+                                           cantilever_free_vibration, run_dynamic, solve_dynamic_history)
 
 G = np.array([0.0, -3.0, -9.81])
 ROT = np.array([[0.0, -0.6, 0.8], [1.0, 0.0, 0.0], [0.0, 0.8, 0.6]])  # a general orientation

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flexland.engine.exudyn._fem_testing import full_static_rbe2
-from flexland.engine.exudyn.ffrf_testmodels import build_cantilever, marker_position, solve_static
+from tests.support.fem_testing import full_static_rbe2
+from tests.support.ffrf_testmodels import build_cantilever, marker_position, solve_static
 
 PART = Path(__file__).resolve().parents[2] / "fem_meshes" / "tube_slender.toml"
 

@@ -3,10 +3,9 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from flexland.engine.exudyn.ffrf_testmodels import exudyn_reference_invariants
-
 from flexland.engine.exudyn.ffrf_invariants import (compute_invariants, fit_interface_rigid_motion,
                                                     modal_damping_matrix, restricted_basis, skew_stack)
+from tests.support.ffrf_testmodels import exudyn_reference_invariants
 
 
 @pytest.fixture(scope="module")

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from flexland.engine.exudyn._fem_testing import full_static_rbe2
-from flexland.engine.exudyn.ffrf_testmodels import build_cantilever, marker_position, solve_static
+from tests.support.fem_testing import full_static_rbe2
+from tests.support.ffrf_testmodels import build_cantilever, marker_position, solve_static
 
 LOADS_N = {"transverse": np.array([0.0, 0.0, -200.0]), "axial": np.array([5.0e3, 0.0, 0.0]),
            "oblique": np.array([1.0e3, 150.0, -100.0])}

@@ -156,7 +156,7 @@ def make_beam_body(spec: BeamSpec | None = None, name: str = "test_beam") -> Red
         inertia_kg_m2=inertia,
         volume_m3=spec.length_m * spec.width_m * spec.height_m,
         n_elements=n_el,
-        meta={"spec": spec, "source": "flexland.engine.exudyn._fem_testing"},
+        meta={"spec": spec, "source": "tests.support.fem_testing"},
     )
 
 
