@@ -60,40 +60,50 @@ def _unwrap_optional(ftype: Any) -> Any:
     return ftype
 
 
+def _show(value: Any, limit: int = 80) -> str:
+    """``repr(value)`` for a message, shortened when long (a 400-digit integer, a big table)."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit - 20]}... ({len(text)} characters)"
+
+
 def _check_value(where: str, key: str, value: Any, ftype: Any, meta: dict) -> Any:
     """Return the value converted to ``ftype`` or raise UserInputError."""
     ftype = _unwrap_optional(ftype)
     if ftype is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected a number")
-        value = float(value)
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected a number")
+        try:
+            value = float(value)
+        except OverflowError:                  # an integer beyond the float range
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected a finite number "
+                                 "(within +-1.8e308)") from None
         if not math.isfinite(value):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected a finite number")
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected a finite number")
     elif ftype is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected an integer")
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected an integer")
     elif ftype is bool:
         if not isinstance(value, bool):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected true or false")
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected true or false")
     elif ftype is str:
         if not isinstance(value, str):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected a string")
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected a string")
     elif typing.get_origin(ftype) is tuple:
         if not isinstance(value, (list, tuple)):
-            raise UserInputError(f"{where}: key '{key}' = {value!r}: expected a list")
+            raise UserInputError(f"{where}: key '{key}' = {_show(value)}: expected a list")
         inner = typing.get_args(ftype)[0]
         value = tuple(_check_value(where, key, v, inner, {}) for v in value)
     choices = meta.get("choices")
     if choices is not None and value not in choices:
         raise UserInputError(
-            f"{where}: key '{key}' = {value!r}: expected one of {', '.join(map(repr, choices))}")
+            f"{where}: key '{key}' = {_show(value)}: expected one of {', '.join(map(repr, choices))}")
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         for bound, ok in (("gt", lambda a, b: a > b), ("ge", lambda a, b: a >= b),
                           ("lt", lambda a, b: a < b), ("le", lambda a, b: a <= b)):
             b = meta.get(bound)
             if b is not None and not ok(value, b):
                 raise UserInputError(
-                    f"{where}: key '{key}' = {value!r}: expected {_describe_bounds(meta)}")
+                    f"{where}: key '{key}' = {_show(value)}: expected {_describe_bounds(meta)}")
     return value
 
 
@@ -105,13 +115,13 @@ def _suggest(name: str, options) -> str:
 def build_dataclass(cls, raw: dict, where: str, prefix: str = ""):
     """Build frozen dataclass ``cls`` from a dict, validating every key."""
     if not isinstance(raw, dict):
-        raise UserInputError(f"{where}: key '{prefix.rstrip('.')}' = {raw!r}: expected a table")
+        raise UserInputError(f"{where}: key '{prefix.rstrip('.')}' = {_show(raw)}: expected a table")
     fields = {f.name: f for f in dataclasses.fields(cls)}
     hints = typing.get_type_hints(cls)
     for key in raw:
         if key not in fields:
             raise UserInputError(
-                f"{where}: unknown key '{prefix}{key}'{_suggest(key, fields)}")
+                f"{where}: unknown key '{prefix}{key}'{_suggest(str(key), fields)}")
     kwargs = {}
     for name, f in fields.items():
         full = f"{prefix}{name}"
@@ -125,12 +135,45 @@ def build_dataclass(cls, raw: dict, where: str, prefix: str = ""):
         else:
             kwargs[name] = _check_value(where, full, raw[name], ftype, dict(f.metadata))
     obj = cls(**kwargs)
-    validate = getattr(obj, "validate", None)
-    if validate is not None:
-        problem = validate()
+    if getattr(obj, "validate", None) is not None:
+        problem = _validate(obj, where, prefix)
         if problem:
             raise UserInputError(f"{where}: {problem}")
     return obj
+
+
+def _largest_number(obj, prefix: str) -> tuple[str, float]:
+    """The (dotted key, value) of largest magnitude among a section's numbers (message hint)."""
+    best = ("", 0.0)
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if dataclasses.is_dataclass(v):
+            cand = _largest_number(v, f"{prefix}{f.name}.")
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            cand = (f"{prefix}{f.name}", v)
+        else:
+            continue
+        if cand[0] and (not best[0] or abs(cand[1]) > abs(best[1])):
+            best = cand
+    return best
+
+
+def _validate(obj, where: str, prefix: str) -> str | None:
+    """``obj.validate()``; extreme values that break its arithmetic (overflow, inf - inf, a
+    math domain error) are bad input too, reported in one line instead of a traceback or
+    numpy warnings."""
+    import numpy as np
+
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
+            return obj.validate()
+    except (ArithmeticError, ValueError) as exc:
+        key, value = _largest_number(obj, prefix)
+        section = prefix.rstrip(".") or "the case"
+        raise UserInputError(
+            f"{where}: key '{key}' = {_show(value)}: the cross-field checks of {section} fail "
+            f"on these values ({_one_line(exc) or type(exc).__name__}); expected physically "
+            "sized numbers (this key holds the largest magnitude)") from None
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -143,8 +186,8 @@ def parse_override(text: str) -> tuple[str, Any]:
         raise UserInputError(f"--set {text!r}: expected dotted.key=value")
     try:
         parsed = tomllib.loads(f"v = {value}")["v"]
-    except tomllib.TOMLDecodeError:
-        parsed = value  # bare word: a string
+    except (ValueError, RecursionError):  # TOMLDecodeError, a >4300-digit integer, deep nesting
+        parsed = value  # bare word: a string (a wrong type is then reported with its key)
     return key, parsed
 
 
@@ -225,7 +268,7 @@ def _extends_target(value: Any, where: str, base_dir: Path) -> Path:
     """The parent file named by ``extends = value`` in ``where`` (resolved, existing)."""
     expected = "expected a case file path (relative to the file saying it) or a case name"
     if not isinstance(value, str) or not value.strip():
-        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: {expected}")
+        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {_show(value)}: {expected}")
     p = Path(value)
     if p.suffix == ".toml" or len(p.parts) > 1:
         candidates, what = [base_dir / p], "no such file"
@@ -236,7 +279,7 @@ def _extends_target(value: Any, where: str, base_dir: Path) -> Path:
         if candidate.is_file():
             return candidate.resolve()
     looked = ", ".join(str(c) for c in candidates)
-    raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: {what} "
+    raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {_show(value)}: {what} "
                          f"(looked for {looked}); {expected}")
 
 
@@ -251,7 +294,7 @@ def _resolve_extends(raw: dict, where: str, base_dir: Path, chain: tuple[Path, .
     if parent_path in chain:
         names = [os.path.relpath(p, shown_from) for p in chain[chain.index(parent_path):]]
         cycle = " -> ".join([*names, os.path.relpath(parent_path, shown_from)])
-        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {value!r}: cycle {cycle}; "
+        raise UserInputError(f"{where}: key '{EXTENDS_KEY}' = {_show(value)}: cycle {cycle}; "
                              "expected a chain that ends in a file without 'extends'")
     parent = _resolve_extends(read_toml(parent_path), str(parent_path), parent_path.parent,
                               (*chain, parent_path), shown_from)
@@ -290,7 +333,7 @@ def load_case(source: str | Path | dict, overrides: dict | list[str] | tuple = (
     if system is None:
         raise UserInputError(f"{where}: missing key 'system'")
     if not isinstance(system, str):
-        raise UserInputError(f"{where}: key 'system' = {system!r}: expected a string (a system name)")
+        raise UserInputError(f"{where}: key 'system' = {_show(system)}: expected a string (a system name)")
     cls = case_class_for(system, where)
     case = build_dataclass(cls, raw, where)
     return dataclasses.replace(case, source_dir=str(base_dir)) if hasattr(case, "source_dir") else case
