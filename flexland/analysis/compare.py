@@ -7,6 +7,7 @@ from pathlib import Path
 
 from flexland.analysis import convergence, report
 from flexland.analysis.runs import as_case, simulate
+from flexland.case import write_resolved_case
 from flexland.errors import UserInputError
 from flexland.systems.registry import system_of
 from flexland.systems.spec import get_dotted
@@ -75,6 +76,7 @@ def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid
     if ref and ref.get("note"):
         notes.append(ref["note"])
     limits = case.limits.as_dict() if getattr(case, "limits", None) is not None else None
+    write_resolved_case(case, out_dir)
     report.write_report(out_dir, doc, results, spec, title=f"{case.name}: rigid vs flexible",
                         limits=limits, notes=notes, sections=sections)
     return doc

@@ -4,12 +4,13 @@ asks for it: the spec's ``auto_modes_key``) and :func:`run_case` (load, simulate
 summarise, write the output folder)."""
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 from flexland.analysis.convergence import resolve_auto_modes
 from flexland.analysis.metrics import summarize
 from flexland.analysis.plots import plot_channels
-from flexland.case import load_case
+from flexland.case import load_case, resolved_case_toml, write_resolved_case
 from flexland.engine.base import simulate as engine_simulate
 from flexland.results import Result, write_json
 from flexland.systems.registry import system_of
@@ -33,6 +34,11 @@ def impact_energy_j(case) -> float:
     return float(system_of(case).impact_energy_j(case))
 
 
+def case_sha256(case) -> str:
+    """Content hash of the resolved case (every key, inherited ones included)."""
+    return hashlib.sha256(resolved_case_toml(case).encode()).hexdigest()
+
+
 def as_case(case_or_path, overrides=()):
     return case_or_path if hasattr(case_or_path, "system") else load_case(case_or_path, overrides)
 
@@ -52,8 +58,9 @@ def run_case(case_or_path, model: str = "rigid", overrides=(), out_dir: str | Pa
     if out_dir is not None:
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        result.save(out)
+        result.save(out, case_hash=case_sha256(case))
         write_json(out / "summary.json", summary)
+        write_resolved_case(case, out)
         chans = [c for c in spec.plot_channels if c in result.channels]
         plot_channels({f"{case.name} ({model})": result}, out / "channels.png", chans,
                       title=f"{case.name}: {model} model")

@@ -193,7 +193,7 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
     The CLI's lists (``vary``, ``dists``, ``sets``, ``metrics``, ``limits``) add to those of
     the ``study`` file; ``lhs``/``mc``/``seed``/``model`` override it.
     """
-    from flexland.case import parse_override, read_toml, resolve_case_path
+    from flexland.case import parse_override, resolve_case_path, resolve_case_raw
     from flexland.study.executors import load_sample_case
     from flexland.study.stats import parse_limit
 
@@ -212,7 +212,8 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
         case_path = f"<{case_raw.get('name', 'case')}>"
     else:
         case_path = str(resolve_case_path(case).resolve())
-        case_raw, src = read_toml(case_path), str(Path(case_path).parent)
+        case_raw, _, base_dir = resolve_case_raw(case_path)  # 'extends' merged in
+        src = str(base_dir)
     fixed = dict(st["set"])
     fixed.update(parse_override(text) for text in sets)
     base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from flexland.case import quantity, section
+from flexland.schema import quantity, section
 from flexland.physics import contact, oleo
 from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Ground, Limits, Reference, Simulation,
                                       buffer_ground_causes, buffer_headline)

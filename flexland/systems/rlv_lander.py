@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from flexland.case import quantity, section
+from flexland.schema import quantity, section
 from flexland.physics import oleo
 from flexland.results import member_name
 from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Friction, Ground, Limits, Reference,

@@ -7,7 +7,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from flexland.case import quantity
+from flexland.schema import quantity
 from flexland.physics import contact, oleo
 from flexland.physics.friction import FrictionParams
 from flexland.systems.spec import G0, CauseModel, Metric, Param, direct_overrides

@@ -32,7 +32,13 @@ from tests.conftest import coarse_part_overrides
 REPO = Path(__file__).resolve().parents[2]
 CASES = REPO / "cases"
 EXPECTED = CASES / "expected"
-REL_TOLERANCE = 1e-6  # same code, same machine class: figures agree to ~1e-12; 1e-6 allows BLAS noise
+# Rigid models are bit-reproducible (tolerance 1e-9). Flexible ones are not: a fresh gmsh mesh
+# and PARDISO reduction of the same part differ by ~1e-10 m in node positions and ~5e-8 in
+# the mode basis (measured, two fresh reductions of the coarse lander strut), and the lander's
+# stick-slip footpad with adaptive steps amplifies that to 2e-4 in the sea case's peak strut
+# load (measured, two runs). 2e-3 still catches any real physics change.
+REL_TOLERANCE = {"rigid": 1e-9}
+FLEXIBLE_REL_TOLERANCE = 2e-3
 COARSE_FACTOR = 2.0
 
 
@@ -53,6 +59,7 @@ def _runs(path: Path, part_dir: Path) -> list[dict]:
         res = simulate(load_case(path, overrides), model=model)
         figs = {k: float(v) for k, v in headline_metrics(res, spec).items()}
         runs.append({"model": model,
+                     "rel_tolerance": REL_TOLERANCE.get(model, FLEXIBLE_REL_TOLERANCE),
                      "overrides": {k: v for k, v in overrides.items() if k not in spec.part_keys},
                      "coarse_parts": model != "rigid" and bool(spec.part_keys),
                      "figures": figs})
@@ -66,12 +73,11 @@ def compute(path: Path) -> dict:
         runs = _runs(path, Path(tmp))
     return {"case": path.name, "flexland_version": FLEXLAND_VERSION,
             "exudyn_version": exudyn.__version__, "date": _dt.date.today().isoformat(),
-            "rel_tolerance": REL_TOLERANCE, "runs": runs}
+            "runs": runs}
 
 
 def compare(stored: dict, fresh: dict) -> list[str]:
     """Differences beyond the stored tolerance, one line each."""
-    tol = float(stored.get("rel_tolerance", REL_TOLERANCE))
     problems = []
     old = {r["model"]: r for r in stored["runs"]}
     for run in fresh["runs"]:
@@ -79,6 +85,7 @@ def compare(stored: dict, fresh: dict) -> list[str]:
         if ref is None:
             problems.append(f"{fresh['case']}: model {run['model']} has no stored figures")
             continue
+        tol = float(ref["rel_tolerance"])
         for key, v in run["figures"].items():
             r = ref["figures"].get(key)
             if r is None or not (math.isclose(v, r, rel_tol=tol, abs_tol=1e-12)

@@ -25,8 +25,8 @@ def test_case_reproduces_its_stored_figures(path):
 
 
 def test_compare_flags_a_moved_figure():
-    stored = {"case": "x.toml", "rel_tolerance": 1e-6,
-              "runs": [{"model": "rigid", "figures": {"peak_accel_g": 3.0}}]}
+    stored = {"case": "x.toml",
+              "runs": [{"model": "rigid", "rel_tolerance": 1e-6, "figures": {"peak_accel_g": 3.0}}]}
     same = {"case": "x.toml", "runs": [{"model": "rigid", "figures": {"peak_accel_g": 3.0 * (1 + 1e-8)}}]}
     moved = {"case": "x.toml", "runs": [{"model": "rigid", "figures": {"peak_accel_g": 3.0001}}]}
     assert compare(stored, same) == [] and len(compare(stored, moved)) == 1
