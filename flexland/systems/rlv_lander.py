@@ -26,6 +26,7 @@ import numpy as np
 
 from flexland.schema import quantity, section
 from flexland.physics import oleo
+from flexland.physics.environment import WindParams
 from flexland.results import member_name
 from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Friction, Ground, Limits, Reference,
                                       Simulation, buffer_ground_causes, buffer_headline,
@@ -146,8 +147,6 @@ class Sea:
         return None
 
     def wind_params(self):
-        from flexland.physics.environment import WindParams
-
         return WindParams(self.air_density_kg_m3, self.wind_speed_m_s, self.force_coefficient,
                           self.moment_coefficient, self.reference_area_m2, self.reference_length_m)
 

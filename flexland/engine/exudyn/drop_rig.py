@@ -7,6 +7,7 @@ import exudyn as exu
 import exudyn.itemInterface as ei
 
 from flexland.engine.exudyn import runner
+from flexland.engine.exudyn.drop_rig_flexible import build_model as build_flexible
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function
 from flexland.physics import contact, oleo
 from flexland.results import Result
@@ -95,8 +96,6 @@ def simulate(case: drop_rig.DropRigCase, model: str = "rigid", progress: bool = 
              options: dict | None = None) -> Result:
     """``model``: "rigid" (1-D masses) or "flexible" (CB/FFRF structure part)."""
     if model == "flexible":
-        from flexland.engine.exudyn.drop_rig_flexible import build_model as build_flexible
-
         built = build_flexible(case, (options or {}).get("body"))
     else:
         built = build_model(case)

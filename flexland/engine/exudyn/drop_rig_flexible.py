@@ -33,6 +33,7 @@ from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function
 from flexland.errors import UserInputError
+from flexland.fem.cache import build_reduced_body
 from flexland.physics import contact, oleo
 from flexland.systems import drop_rig
 
@@ -74,8 +75,6 @@ def part_path(case: drop_rig.DropRigCase) -> Path:
 
 
 def load_structure(case: drop_rig.DropRigCase):
-    from flexland.fem.cache import build_reduced_body
-
     body = build_reduced_body(part_path(case), n_modes=case.structure.n_modes)
     names = [i.name for i in body.interfaces]
     if names[:2] != ["end_a", "end_b"]:
