@@ -21,8 +21,7 @@ def main(args) -> int:
     from flexland.systems.registry import get_system
 
     spec = get_system(summary["system"])
-    parts = [f"{m.label.lower()} {summary['metrics'][m.key] * m.display_scale:.4g} {m.shown_unit}"
-             for m in spec.headline]
+    parts = [f"{m.label.lower()} {summary['metrics'][m.key]:.4g} {m.unit}" for m in spec.headline]
     print(f"{summary['case']} ({summary['model']}): " + "; ".join(parts)
           + " (all peaks with times in summary.json)")
     if "energy" in summary:
