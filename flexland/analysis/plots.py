@@ -16,8 +16,9 @@ def _label_scale(results: dict, ch: str):
         spec = getattr(res, "specs", {}).get(ch)
         if spec is not None and spec.display:
             label, scale = spec.display
-            if spec.count:  # family member: name the member in the label
-                label = f"{label} ({ch})"
+            if spec.count:  # family member: "strut force 2 [kN]"
+                name, _, unit = label.partition(" [")
+                label = f"{name} {spec.members().index(ch) + 1} [{unit}"
             return label, scale
         if ch in res.units:
             return f"{ch} [{res.units[ch]}]", 1.0
