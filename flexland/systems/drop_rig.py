@@ -240,7 +240,7 @@ SYSTEM = SystemSpec(
     onset_channels=("stroke", "strut_force", "accel", "ground_force"),
     campaign_conditions={
         "drop.touchdown_velocity_m_s": (2.0, 1.5, 2.5, 1.75, 2.25, 1.25, 2.75, 1.6, 2.4, 1.9),
-        "carriage.mass_kg": (1300.0, 1100.0, 1500.0, 1200.0, 1400.0)},
+        "carriage.mass_kg": (1300.0, 1500.0, 1400.0, 1100.0, 1200.0)},
     causes={**buffer_ground_causes(),
             "structural_flexibility": CauseModel(
                 (Param("structure.compliance_m_n", 1e-8, 3e-6, log=True, unit="m/N"),

@@ -26,6 +26,9 @@ from flexland.results import ChannelSpec  # noqa: F401  (re-exported: systems de
 
 G0 = 9.80665  # standard gravity: the unit "g" of reported accelerations
 REDUCTIONS = ("max", "min", "max_abs", "final", "mean_rate")
+# generic roles a system maps to its channels (``SystemSpec.roles``), read by alignment and
+# diagnosis: body acceleration, buffer load, buffer stroke, ground contact force
+ROLE_ACCEL, ROLE_LOAD, ROLE_STROKE, ROLE_CONTACT_FORCE = "accel", "load", "stroke", "contact_force"
 
 
 @dataclass(frozen=True)
@@ -124,7 +127,7 @@ class SystemSpec:
     plot_channels: tuple = ()  # channels of the report figure, in panel order
     roles: Mapping[str, str] = field(default_factory=dict)  # generic role -> channel
     onset_channels: tuple = ()  # channels whose rise marks touchdown, in preference order
-    campaign_conditions: Mapping[str, tuple] = field(default_factory=dict)  # key -> values
+    campaign_conditions: Mapping[str, tuple] = field(default_factory=dict)  # key -> values[i % n] of run i
     causes: Mapping[str, CauseModel] = field(default_factory=dict)
     cause_notes: Mapping[str, str] = field(default_factory=dict)  # id -> why not applicable
     mode_count_key: str = ""  # dotted key of the flexible model's CB mode count, if any
