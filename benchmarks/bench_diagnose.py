@@ -10,8 +10,11 @@ import time
 from pathlib import Path
 
 from benchmarks.figures import fig as _fig
-from flexland.validation import scenarios as S
 from flexland.validation.diagnose import diagnose
+from tests.support.diagnosis_scenarios import (CAUSE_IDS, build, gain_error_scenario,
+                                               lowpass_artefact_scenario, modal_mass_scenario,
+                                               null_scenario, single_cause, two_effect_scenario,
+                                               variant_scenario)
 
 
 def fig(name, value, unit, definition, target=None, kind="accuracy", limit=None):
@@ -21,11 +24,11 @@ def fig(name, value, unit, definition, target=None, kind="accuracy", limit=None)
 def _scenarios(seeds) -> list:
     out = []
     for seed in seeds:
-        out += [(S.single_cause(c, seed), seed) for c in S.CAUSE_IDS]
-        out += [(S.null_scenario(seed), seed), (S.gain_error_scenario(seed), seed),
-                (S.lowpass_artefact_scenario(seed), seed),
-                (S.variant_scenario(seed), seed), (S.modal_mass_scenario(seed), seed),
-                (S.two_effect_scenario(seed), seed)]
+        out += [(single_cause(c, seed), seed) for c in CAUSE_IDS]
+        out += [(null_scenario(seed), seed), (gain_error_scenario(seed), seed),
+                (lowpass_artefact_scenario(seed), seed),
+                (variant_scenario(seed), seed), (modal_mass_scenario(seed), seed),
+                (two_effect_scenario(seed), seed)]
     return out
 
 
@@ -34,7 +37,7 @@ def study(seeds, n_runs: int = 5, record_s: float = 0.56, workers: int = 2, log=
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for scn, seed in _scenarios(seeds):
-            d = S.build(scn, Path(tmp) / f"{scn.name}", seed, n_runs, record_s)
+            d = build(scn, Path(tmp) / f"{scn.name}", seed, n_runs, record_s)
             t0 = time.perf_counter()
             doc = diagnose(d, None, workers=workers, report=False, quiet=True)
             row = {"scenario": scn.name, "expected": scn.expected, "named": doc["cause"],
@@ -62,18 +65,18 @@ def confusion(rows) -> dict:
 
 
 def confusion_markdown(table: dict) -> str:
-    cols = list(S.CAUSE_IDS) + ["null"]
+    cols = list(CAUSE_IDS) + ["null"]
     lines = ["| hidden \\ named | " + " | ".join(cols) + " |", "|---" * (len(cols) + 1) + "|"]
-    for c in S.CAUSE_IDS:
+    for c in CAUSE_IDS:
         row = table.get(c, {})
         lines.append(f"| {c} | " + " | ".join(str(row.get(k, 0)) for k in cols) + " |")
     return "\n".join(lines)
 
 
 def _timing(workers: int = 2) -> float:
-    scn = S.single_cause("structural_flexibility", 7)
+    scn = single_cause("structural_flexibility", 7)
     with tempfile.TemporaryDirectory() as tmp:
-        d = S.build(scn, Path(tmp) / "timing", 7, 5)
+        d = build(scn, Path(tmp) / "timing", 7, 5)
         t0 = time.perf_counter()
         diagnose(d, Path(tmp) / "out", workers=workers, quiet=True, iso=True)
         return time.perf_counter() - t0
@@ -82,9 +85,9 @@ def _timing(workers: int = 2) -> float:
 def run(smoke: bool) -> list[dict]:
     figs = []
     if smoke:
-        scn = S.single_cause("seal_friction", 0)
+        scn = single_cause("seal_friction", 0)
         with tempfile.TemporaryDirectory() as tmp:
-            d = S.build(scn, Path(tmp) / "smoke", 0, 3, 0.38)
+            d = build(scn, Path(tmp) / "smoke", 0, 3, 0.38)
             t0 = time.perf_counter()
             doc = diagnose(d, None, workers=2, report=False, quiet=True)
             wall = time.perf_counter() - t0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 def add_parser(sub):
     p = sub.add_parser("synth", help="make a synthetic measured campaign with a hidden effect")
-    p.add_argument("case", help="case file (TOML) or case name, e.g. drop_rig")
+    p.add_argument("case", help="case file (TOML) or the name of a case in cases/")
     p.add_argument("--cause", action="append", default=[], metavar="ID",
                    help="hidden cause id (repeatable; 'none' for nominal physics)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",

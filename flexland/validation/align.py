@@ -73,8 +73,9 @@ class Trace:
 
 
 def model_traces(result, channels, lowpass_hz: float, sensors: dict, gravity_m_s2: float) -> dict:
-    """Filtered traces of ``channels`` from a Result; free fall (accel = -g, forces and
-    stroke 0) is prepended for t < 0 so that the filters see the touchdown step."""
+    """Filtered traces of ``channels`` from a Result; the free-fall value of each channel's
+    declaration (``ChannelSpec.free_fall_g`` times gravity: an accelerometer reads -g,
+    forces and strokes 0) is prepended for t < 0 so that the filters see the touchdown step."""
     t = np.asarray(result.time_s, float)
     dt = float(np.median(np.diff(t)))
     n_pre = int(round(PRE_TOUCHDOWN_S / dt))
@@ -83,13 +84,17 @@ def model_traces(result, channels, lowpass_hz: float, sensors: dict, gravity_m_s
     out = {}
     for ch in channels:
         y = np.asarray(result.channels[ch], float)
-        pre = -gravity_m_s2 if ch.startswith("accel") else 0.0
-        yy = np.concatenate([np.full(n_pre, pre), y])
+        yy = np.concatenate([np.full(n_pre, free_fall_value(result.specs[ch], gravity_m_s2)), y])
         spec = sensors.get(ch, {})
         if spec.get("lowpass_hz"):
             yy = lowpass(yy, fs, spec["lowpass_hz"], spec.get("order", 2), zero_phase=False)
         out[ch] = Trace(tt, lowpass(yy, fs, lowpass_hz))
     return out
+
+
+def free_fall_value(channel_spec, gravity_m_s2: float) -> float:
+    """The channel's reading before touchdown (SI), from its declaration."""
+    return channel_spec.free_fall_g * gravity_m_s2
 
 
 @dataclass
@@ -104,24 +109,32 @@ class RunData:
     max_offset_s: float
 
 
-def onset_channel(channels) -> str:
-    for ch in ("stroke", "strut_force", "accel", "ground_force"):
+def onset_groups(spec) -> tuple:
+    """The system's onset channels in preference order, each as the set of its member
+    names (a single channel and a family of the same name form one group)."""
+    return tuple(frozenset(n for c in spec.channels if c.name == name for n in c.members())
+                 for name in spec.onset_channels)
+
+
+def onset_channel(channels, groups) -> str:
+    """The first channel of ``channels`` in the first onset group that has one."""
+    for group in groups:
         for c in channels:
-            if c == ch or c.startswith(ch + "_"):
+            if c in group:
                 return c
     return next(iter(channels))
 
 
-def prepare_run(run, nominal_traces: dict, lowpass_hz: float, window_s: float,
+def prepare_run(run, nominal_traces: dict, lowpass_hz: float, window_s: float, onset: tuple,
                 max_offset_s: float = DEFAULT_MAX_OFFSET_S) -> RunData:
-    """Filter the run, seed its touchdown offset from the onset of the first available of
-    stroke/strut_force/accel relative to the nominal model, and fix the comparison window
-    [-10 ms, window_s] around touchdown."""
+    """Filter the run, seed its touchdown offset from the onset of the first available
+    channel of the ``onset`` groups (:func:`onset_groups`) relative to the nominal model, and
+    fix the comparison window [-10 ms, window_s] around touchdown."""
     t = np.asarray(run.time_s, float)
     fs = 1.0 / float(np.median(np.diff(t)))
     chans = [c for c in run.channels if c in nominal_traces]
     filt = {c: lowpass(run.channels[c], fs, lowpass_hz) for c in chans}
-    ch = onset_channel(chans)
+    ch = onset_channel(chans, onset)
     tr = nominal_traces[ch]
     t_on_model = onset_time(tr.t, tr.y)
     t_on_data = onset_time(t, filt[ch])

@@ -2,19 +2,21 @@
 
 Time-series runs::
 
-    case = "drop_rig"                  # case name in cases/ or a path relative to the campaign
+    case = "<case name>"               # case name in cases/ or a path relative to the campaign
     [sensors]                          # optional: what is known per channel
-    accel = {lowpass_hz = 300}         # a known sensor low-pass (Butterworth, order 2)
-    stroke = {gain_known = true}       # trust the gauge calibration (no gain nuisance)
+    <channel> = {lowpass_hz = 300}     # a known sensor low-pass (Butterworth, order 2)
+    <channel> = {gain_known = true}    # trust the gauge calibration (no gain nuisance)
     [analysis]                         # optional: lowpass_hz (comparison filter), window_s,
                                        # max_offset_s, fit_step_s
     [[run]]
-    file = "run_01.csv"                # columns: time [s], then any subset of the channels
+    file = "run_01.csv"                # columns: time [s], then any declared channels
     role = "calibrate"                 # or "validate"
     [run.condition]
-    "drop.touchdown_velocity_m_s" = 2.0
+    "<section>.<key>" = 2.0            # dotted case keys overridden for this run
 
-Peak-only runs (a peaks table, e.g. a paper's test table) replace ``file`` by ``peaks``::
+Channels are those the case's system declares (``SystemSpec.channels``; a family's members
+by their column names). Peak-only runs (a peaks table, e.g. a paper's test table) replace
+``file`` by ``peaks``::
 
     [[run]]
     name = "all_legs"
@@ -24,15 +26,15 @@ Peak-only runs (a peaks table, e.g. a paper's test table) replace ``file`` by ``
 or name a CSV table at top level: ``peaks_file = "peaks.csv"`` with columns ``name, role``,
 optional ``case``, peak keys, and condition columns (any column with a ``.`` in its name is a
 dotted case key). Any run may name its own ``case`` (e.g. another landing condition).
-Peak keys: ``peak_<channel>_<unit>`` / ``max_<channel>_<unit>`` with unit ``g``, ``n``,
-``m``, ``m_s2`` and channel optionally suffixed by a leg number (``peak_strut_force_1_n``).
+Peak keys: a headline metric key of the system (``SystemSpec.headline``: value and unit as
+declared there), or ``peak_<channel>_<unit>`` / ``max_<channel>_<unit>`` of a declared
+channel or family member with unit ``g``, ``n``, ``m``, ``m_s2`` matching the channel's.
 ``peaks_uncertainty`` (relative, default 0.03) states the 1-sigma uncertainty of table peaks.
 """
 from __future__ import annotations
 
 import csv
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -41,12 +43,13 @@ import numpy as np
 
 from flexland.case import load_case, read_toml, resolve_case_path
 from flexland.errors import UserInputError
+from flexland.systems.registry import get_system, system_of
+from flexland.systems.spec import G0, Metric
 
-G0 = 9.80665
 ROLES = ("calibrate", "validate")
-BASE_CHANNELS = ("accel", "strut_force", "stroke", "ground_force", "stroke_rate")
-PEAK_UNITS = MappingProxyType({"g": G0, "n": 1.0, "m": 1.0, "m_s2": 1.0})
-_PEAK_RE = re.compile(r"^(peak|max)_(?P<ch>[a-z_]+?)(?P<leg>_\d+)?_(?P<unit>g|n|m_s2|m)$")
+PEAK_PREFIXES = ("peak", "max")
+PEAK_UNITS = MappingProxyType({"g": ("m/s^2", G0), "n": ("N", 1.0), "m": ("m", 1.0),
+                               "m_s2": ("m/s^2", 1.0)})  # key suffix -> (channel SI unit, SI/unit)
 _TOP_KEYS = frozenset({"case", "description", "run", "sensors", "analysis", "peaks_file", "peaks_uncertainty",
              "notes", "name"})
 _RUN_KEYS = frozenset({"file", "role", "condition", "name", "peaks", "notes", "case"})
@@ -63,6 +66,7 @@ class Run:
     peaks: dict = field(default_factory=dict)  # peak key -> value in the key's unit
     source: str = ""
     case_source: str = ""  # per-run case (e.g. another landing condition); "" = campaign case
+    peak_metrics: dict = field(default_factory=dict)  # peak key -> Metric computing it
 
     @property
     def is_peaks(self) -> bool:
@@ -78,6 +82,7 @@ class Campaign:
     analysis: dict
     peaks_uncertainty: float = 0.03
     description: str = ""
+    system: str = ""  # name of the campaign case's system
 
     def by_role(self, role: str) -> list:
         return [r for r in self.runs if r.role == role]
@@ -88,23 +93,40 @@ class Campaign:
         ov.update(extra or {})
         return load_case(run.case_source or self.case_source, ov)
 
-
-def parse_peak_key(key: str) -> tuple[str, str, float] | None:
-    """``peak_accel_g`` -> ("accel", "max", G0): channel, mode, unit scale to SI."""
-    m = _PEAK_RE.match(key)
-    if not m or m.group("ch") not in BASE_CHANNELS:
-        return None
-    ch = m.group("ch") + (m.group("leg") or "")
-    return ch, "max", PEAK_UNITS[m.group("unit")]
+    def spec(self):
+        """The SystemSpec of the campaign case."""
+        return get_system(self.system)
 
 
-def _known_channel(name: str) -> bool:
-    base = re.sub(r"_\d+$", "", name)
-    return base in BASE_CHANNELS
+def parse_peak_key(key: str, spec) -> Metric | None:
+    """The metric a peak key names on system ``spec``: one of its headline metrics
+    (``peak_accel_g``), or the maximum of a declared channel in the key's unit
+    (``peak_<channel>_<unit>``); None when the system declares no such figure."""
+    for m in spec.headline:
+        if m.key == key:
+            return m
+    for name, unit in spec.channel_units().items():
+        for prefix in PEAK_PREFIXES:
+            for suffix, (si_unit, factor) in PEAK_UNITS.items():
+                if unit == si_unit and key == f"{prefix}_{name}_{suffix}":
+                    shown = "g" if suffix == "g" else si_unit
+                    return Metric(key, name, f"{prefix} {name}", shown, scale=1.0 / factor)
+    return None
 
 
-def _load_csv(path: Path) -> tuple[np.ndarray, dict]:
-    """Read a time-series CSV; one-line errors name the file, line and column."""
+def expected_peak_keys(spec) -> str:
+    return (f"a headline metric of system {spec.name} ({', '.join(m.key for m in spec.headline)}) "
+            f"or peak_<channel>_<{'|'.join(PEAK_UNITS)}> of a declared channel")
+
+
+def declared_channels(spec) -> str:
+    """The system's channels for messages (families as ``name[1..n]``)."""
+    return ", ".join(dict.fromkeys(c.label() for c in spec.channels))
+
+
+def _load_csv(path: Path, spec) -> tuple[np.ndarray, dict]:
+    """Read a time-series CSV of system ``spec``'s channels; one-line errors name the file,
+    line and column."""
     if not path.is_file():
         raise UserInputError(f"{path}: file not found")
     with open(path, newline="") as fh:
@@ -115,10 +137,11 @@ def _load_csv(path: Path) -> tuple[np.ndarray, dict]:
     header = [h.strip() for h in rows[0]]
     if not header or header[0] not in ("time", "time_s"):
         raise UserInputError(f"{path}: line 1: first column must be 'time' [s], got {header[0]!r}")
+    declared = spec.channel_units()
     for j, h in enumerate(header[1:], start=2):
-        if not _known_channel(h):
-            raise UserInputError(f"{path}: line 1, column {j}: unknown channel {h!r} "
-                                 f"(expected one of {', '.join(BASE_CHANNELS)}, optionally _<leg>)")
+        if h not in declared:
+            raise UserInputError(f"{path}: line 1, column {j}: unknown channel {h!r} (system "
+                                 f"{spec.name} declares {declared_channels(spec)})")
         if header.count(h) > 1:
             raise UserInputError(f"{path}: line 1, column {j}: duplicated channel {h!r}")
     if len(header) < 2:
@@ -149,15 +172,16 @@ def _load_csv(path: Path) -> tuple[np.ndarray, dict]:
     return data[:, 0].copy(), {h: data[:, j].copy() for j, h in enumerate(header) if j > 0}
 
 
-def _check_condition(where: str, case_source: str, cond) -> dict:
+def _check_condition(where: str, case_source: str, cond) -> tuple[dict, object]:
+    """The flattened condition and the run's case loaded with it."""
     if not isinstance(cond, dict):
         raise UserInputError(f"{where}: 'condition' must be a table of dotted case keys")
     flat = _flatten(cond)
     try:
-        load_case(case_source, flat)
+        case = load_case(case_source, flat)
     except UserInputError as exc:
         raise UserInputError(f"{where}: condition: {exc}") from None
-    return flat
+    return flat, case
 
 
 def _flatten(d: dict, prefix: str = "") -> dict:
@@ -170,18 +194,20 @@ def _flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
-def _check_peaks(where: str, peaks) -> dict:
+def _check_peaks(where: str, peaks, spec) -> tuple[dict, dict]:
+    """(peak key -> value, peak key -> Metric) of a run of system ``spec``."""
     if not isinstance(peaks, dict) or not peaks:
-        raise UserInputError(f"{where}: 'peaks' must be a non-empty table like {{peak_accel_g = 2.9}}")
-    out = {}
+        raise UserInputError(f"{where}: 'peaks' must be a non-empty table like "
+                             f"{{{spec.headline[0].key} = 2.9}}")
+    out, metrics = {}, {}
     for k, v in peaks.items():
-        if parse_peak_key(k) is None:
-            raise UserInputError(f"{where}: unknown peak key {k!r} (expected e.g. peak_accel_g, "
-                                 f"peak_strut_force_n, max_stroke_m)")
+        metrics[k] = parse_peak_key(k, spec)
+        if metrics[k] is None:
+            raise UserInputError(f"{where}: unknown peak key {k!r} (expected {expected_peak_keys(spec)})")
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise UserInputError(f"{where}: peak {k!r} = {v!r}: expected a finite number")
         out[k] = float(v)
-    return out
+    return out, metrics
 
 
 def _role(where: str, role) -> str:
@@ -190,7 +216,7 @@ def _role(where: str, role) -> str:
     return role
 
 
-def _load_peaks_table(path: Path, case_source: str, toml: Path) -> list:
+def _load_peaks_table(path: Path, case_source: str) -> list:
     if not path.is_file():
         raise UserInputError(f"{path}: file not found")
     with open(path, newline="") as fh:
@@ -201,11 +227,13 @@ def _load_peaks_table(path: Path, case_source: str, toml: Path) -> list:
     for col in ("name", "role"):
         if col not in header:
             raise UserInputError(f"{path}: line 1: missing column {col!r}")
+    spec = system_of(load_case(case_source))
     for j, h in enumerate(header, start=1):
         if h in ("name", "role", "notes", "case") or "." in h:
             continue
-        if parse_peak_key(h) is None:
-            raise UserInputError(f"{path}: line 1, column {j}: unknown peak key {h!r}")
+        if parse_peak_key(h, spec) is None:
+            raise UserInputError(f"{path}: line 1, column {j}: unknown peak key {h!r} "
+                                 f"(expected {expected_peak_keys(spec)})")
     runs = []
     for i, row in enumerate(rows[1:], start=2):
         where = f"{path}: line {i}"
@@ -224,9 +252,10 @@ def _load_peaks_table(path: Path, case_source: str, toml: Path) -> list:
                 raise UserInputError(f"{where}, column '{h}': {cell!r} (NaN/inf not allowed)")
             (cond if "." in h else peaks)[h] = v
         run_case = _resolve_case(path, path.parent, rec["case"], f"line {i} case") if rec.get("case") else ""
-        cond = _check_condition(where, run_case or case_source, cond)
-        runs.append(Run(rec["name"], _role(where, rec["role"]), cond,
-                        peaks=_check_peaks(where, peaks), source=str(path), case_source=run_case))
+        cond, case = _check_condition(where, run_case or case_source, cond)
+        peaks, metrics = _check_peaks(where, peaks, system_of(case))
+        runs.append(Run(rec["name"], _role(where, rec["role"]), cond, peaks=peaks,
+                        source=str(path), case_source=run_case, peak_metrics=metrics))
     return runs
 
 
@@ -257,10 +286,12 @@ def load_campaign(directory: str | Path) -> Campaign:
     if "case" not in raw or not isinstance(raw["case"], str):
         raise UserInputError(f"{toml}: missing key 'case' (a case name or case file path)")
     case_source = _resolve_case(toml, d, raw["case"])
+    system = system_of(load_case(case_source))
     sensors = raw.get("sensors", {})
     for ch, spec in sensors.items():
-        if not _known_channel(ch):
-            raise UserInputError(f"{toml}: [sensors]: unknown channel {ch!r}")
+        if ch not in system.channel_units():
+            raise UserInputError(f"{toml}: [sensors]: unknown channel {ch!r} (system "
+                                 f"{system.name} declares {declared_channels(system)})")
         if not isinstance(spec, dict) or any(k not in _SENSOR_KEYS for k in spec):
             raise UserInputError(f"{toml}: [sensors].{ch}: expected a table with keys "
                                  f"{', '.join(sorted(_SENSOR_KEYS))}")
@@ -279,23 +310,24 @@ def load_campaign(directory: str | Path) -> Campaign:
                 raise UserInputError(f"{where}: unknown key {k!r} (expected {', '.join(sorted(_RUN_KEYS))})")
         role = _role(where, spec.get("role", "calibrate"))
         run_case = _resolve_case(toml, d, spec["case"], f"run {i} case") if "case" in spec else ""
-        cond = _check_condition(where, run_case or case_source, spec.get("condition", {}))
+        cond, case = _check_condition(where, run_case or case_source, spec.get("condition", {}))
         if "file" in spec and "peaks" in spec:
             raise UserInputError(f"{where}: give either 'file' or 'peaks', not both")
         if "file" in spec:
             path = d / spec["file"]
-            t, chans = _load_csv(path)
+            t, chans = _load_csv(path, system_of(case))
             name = spec.get("name", Path(spec["file"]).stem)
             run = Run(name, role, cond, t, chans, source=str(path))
         elif "peaks" in spec:
             name = spec.get("name", f"run_{i:02d}")
-            run = Run(name, role, cond, peaks=_check_peaks(where, spec["peaks"]), source=str(toml))
+            peaks, metrics = _check_peaks(where, spec["peaks"], system_of(case))
+            run = Run(name, role, cond, peaks=peaks, source=str(toml), peak_metrics=metrics)
         else:
             raise UserInputError(f"{where}: missing key 'file' (time series) or 'peaks' (peak table)")
         run.case_source = run_case
         runs.append(run)
     if "peaks_file" in raw:
-        runs += _load_peaks_table(d / raw["peaks_file"], case_source, toml)
+        runs += _load_peaks_table(d / raw["peaks_file"], case_source)
     for r in runs:
         if r.name in seen:
             raise UserInputError(f"{toml}: duplicated run name {r.name!r}")
@@ -307,4 +339,5 @@ def load_campaign(directory: str | Path) -> Campaign:
     unc = raw.get("peaks_uncertainty", 0.03)
     if isinstance(unc, bool) or not isinstance(unc, (int, float)) or not 0 < unc < 1:
         raise UserInputError(f"{toml}: peaks_uncertainty = {unc!r}: expected a number in (0, 1)")
-    return Campaign(d, case_source, runs, sensors, analysis, float(unc), raw.get("description", ""))
+    return Campaign(d, case_source, runs, sensors, analysis, float(unc), raw.get("description", ""),
+                    system.name)

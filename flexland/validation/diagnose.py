@@ -26,10 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from flexland.results import write_json
+from flexland.systems.spec import ROLE_ACCEL, ROLE_STROKE
 from flexland.validation import fit
 from flexland.validation.artefacts import fit_sensor_lowpass
 from flexland.validation.campaign import load_campaign
-from flexland.validation.causes import applicable_causes, catalog, cause_for
+from flexland.validation.causes import applicable_causes, cause_for, not_applicable
+from flexland.validation.report import write_report
 
 MIN_DELTA_BIC = 10.0  # "very strong" evidence on the Kass-Raftery scale
 MIN_GAIN = 0.2  # relative error reduction required to name a cause
@@ -42,23 +44,26 @@ def _progress(msg: str, quiet: bool) -> None:
         sys.stderr.flush()
 
 
-def signature_features(ev: fit.Evaluator, base: fit.Evaluation) -> dict:
-    """Cheap signatures of the baseline misfit on the calibrate runs (seed starts, explain)."""
+def signature_features(ev: fit.Evaluator, base: fit.Evaluation, spec) -> dict:
+    """Cheap signatures of the baseline misfit on the calibrate runs (seed starts, explain),
+    from the channels the system gives the body-acceleration role (onset rise time, residual
+    oscillation) and the buffer-stroke role (peak ratio, rebound share)."""
     feats: dict = {}
     rises, freqs, late, strokes = [], [], [], []
+    acc, stk = spec.role(ROLE_ACCEL), spec.role(ROLE_STROKE)
     for name, tr in base.traces.items():
         rd = ev.prepared[name]
         tq = rd.t - base.offsets_s[name]
-        if "accel" in rd.y:
-            m = tr["accel"].at(tq) * base.gains.get("accel", 1.0)
-            d = rd.y["accel"]
+        if acc in rd.y:
+            m = tr[acc].at(tq) * base.gains.get(acc, 1.0)
+            d = rd.y[acc]
             rises.append(_rise_time(tq, d) / max(_rise_time(tq, m), 1e-4))
             freqs.append(_dominant_frequency(tq, d - m, ev.settings.lowpass_hz))
-        if "stroke" in rd.y:
-            m = tr["stroke"].at(tq)
-            strokes.append(float(np.max(rd.y["stroke"]) / max(np.max(m), 1e-9)))
+        if stk in rd.y:
+            m = tr[stk].at(tq)
+            strokes.append(float(np.max(rd.y[stk]) / max(np.max(m), 1e-9)))
             i_max = int(np.argmax(m))
-            r = rd.y["stroke"] - m * base.gains.get("stroke", 1.0)
+            r = rd.y[stk] - m * base.gains.get(stk, 1.0)
             tot = float(np.sum(r ** 2))
             late.append(float(np.sum(r[i_max:] ** 2)) / tot if tot > 0 else 0.0)
     if rises:
@@ -103,7 +108,8 @@ def _dominant_frequency(t, r, fmax_hz: float) -> float | None:
 
 
 def _fit_task(campaign, settings, cause_id: str, system: str, features: dict) -> dict:
-    """Worker entry point: fit one cause (runs in a separate process)."""
+    """Worker entry point: fit one cause (runs in a separate process; ``system`` is the
+    system's registry name, which pickles where a SystemSpec does not)."""
     ev = fit.Evaluator(campaign, settings)
     out = fit.fit_cause(ev, cause_for(cause_id, system), features)
     out["n_sims"] = ev.n_sims
@@ -135,14 +141,15 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     camp = load_campaign(campaign_dir)
     settings = fit.settings_for(camp)
     ev = fit.Evaluator(camp, settings)
-    system = camp.case_for(camp.runs[0]).system
-    cands = applicable_causes(system, causes)
+    spec = camp.spec()
+    system = spec.name
+    cands = applicable_causes(spec, causes)
     has_val = bool(camp.by_role("validate"))
     _progress(f"{len(camp.runs)} runs ({len(camp.by_role('calibrate'))} calibrate), "
               f"{len(cands)} causes, low-pass {settings.lowpass_hz:g} Hz", quiet)
     base = ev.evaluate(None, None, "calibrate", keep_traces=True)
     base_val = ev.evaluate(None, None, "validate", gains=base.gains, keep_traces=True) if has_val else None
-    feats = signature_features(ev, base)
+    feats = signature_features(ev, base, spec)
     _progress(f"baseline calibrate error {base.error:.4f}"
               + (f", validate {base_val.error:.4f}" if base_val else "") + f"; signatures {feats}", quiet)
 
@@ -175,7 +182,6 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     series = any(not r.is_peaks for r in camp.runs)
     sigma2 = None if series else 1.0
     bic0, aic0 = fit.information_criteria(float(np.sum(base.residuals ** 2)), n, 0, n_eff, sigma2)
-    reg = catalog()
     ranking = []
     for r in results:
         bic, aic = fit.information_criteria(r["rss"], n, r["n_params"], n_eff, sigma2)
@@ -189,7 +195,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                  "bic": float(bic), "aic": float(aic), "at_bound": r["at_bound"],
                  "offsets_s": r["calibrate"].offsets_s, "gains": r["calibrate"].gains,
                  "n_evaluations": r["n_evaluations"], "wall_time_s": r["wall_time_s"]}
-        entry["evidence"] = _evidence(cause_for(r["cause"], system), entry, feats)
+        entry["evidence"] = _evidence(cause_for(r["cause"], spec), entry, feats)
         ranking.append(entry)
     for e in ranking:
         e["eligible"] = bool(e["delta_bic"] > MIN_DELTA_BIC and e["score"] >= MIN_GAIN)
@@ -223,8 +229,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                              "(baseline fit); sensor artefacts, not causes"},
         "artefacts": [art] if art else [],
         "signatures": feats,
-        "not_applicable": {c.id: c.not_applicable_reason for c in reg.values()
-                           if not c.applicable(system)},
+        "not_applicable": not_applicable(spec),
         "settings": {"lowpass_hz": settings.lowpass_hz, "window_s": settings.window_s,
                      "max_offset_s": settings.max_offset_s, "workers": workers},
         "campaign": str(campaign_dir),
@@ -236,8 +241,6 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         if report:
-            from flexland.validation.report import write_report
-
             doc["metrics"] = write_report(out, camp, ev, doc, base, base_val, iso=iso)
         write_json(out / "diagnosis.json", doc)
     return doc

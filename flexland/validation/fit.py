@@ -13,22 +13,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
-from flexland.api import simulate
+from flexland.analysis.metrics import metric_value
+from flexland.analysis.runs import simulate
 from flexland.errors import SimulationDiverged, UserInputError
-from flexland.analysis.metrics import peak
+from flexland.systems.registry import system_of
 from flexland.validation import align
-from flexland.validation.campaign import parse_peak_key
 
 PEAK_REF = align.NOISE_REF  # peak residuals are scaled to look like time samples
 
 
 def gravity_m_s2(case) -> float:
-    """Gravity of a case, wherever its system keeps it (drop rig: drop.gravity_m_s2)."""
-    for sec in ("drop", "touchdown", "environment"):
-        g = getattr(getattr(case, sec, None), "gravity_m_s2", None)
-        if g is not None:
-            return float(g)
-    return 9.81
+    """Gravity of a case, where its system declares it (``SystemSpec.gravity_key``)."""
+    return system_of(case).gravity_m_s2(case)
 
 
 @dataclass
@@ -80,6 +76,7 @@ class Evaluator:
         nominal = {}
         self.prepared = {}
         self.nominal_results = {}  # run name -> (case, Result) of the nominal model
+        onset = align.onset_groups(campaign.spec())
         for run in campaign.runs:
             if run.is_peaks:
                 continue
@@ -89,7 +86,8 @@ class Evaluator:
                                     campaign.sensors, gravity_m_s2(case))
             nominal[run.name] = tr
             self.prepared[run.name] = align.prepare_run(run, tr, settings.lowpass_hz,
-                                                        settings.window_s, settings.max_offset_s)
+                                                        settings.window_s, onset,
+                                                        settings.max_offset_s)
         self.nominal = nominal
 
     # -- simulation ------------------------------------------------------------------
@@ -117,13 +115,7 @@ class Evaluator:
 
     def _peaks(self, run, overrides: dict, model: str = "rigid") -> dict:
         _, res = self._result(run, dict(overrides, **{"simulation.end_time_s": 0.6}), model)
-        out = {}
-        for key in run.peaks:
-            ch, _, unit = parse_peak_key(key)
-            legs = [c for c in res.channels if c.startswith(ch + "_") and c[len(ch) + 1:].isdigit()]
-            names = [ch] if ch in res.channels else legs  # no unsuffixed channel: max over legs
-            out[key] = max(peak(res.time_s, res.channels[c])[0] for c in names) / unit
-        return out
+        return {key: metric_value(res, run.peak_metrics[key])[0] for key in run.peaks}
 
     # -- evaluation ------------------------------------------------------------------
     def evaluate(self, cause, values: dict | None, role: str = "calibrate", gains=None,

@@ -3,18 +3,21 @@ run, residuals, ranking table, per-channel metrics (NRMSE, peaks, Sprague-Geers,
 from __future__ import annotations
 
 from pathlib import Path
-from types import MappingProxyType
+
+from matplotlib.figure import Figure
 
 from flexland.validation.causes import cause_for
 from flexland.validation.metrics import channel_metrics
 
-UNITS = MappingProxyType({"accel": ("g", 1 / 9.80665), "strut_force": ("kN", 1e-3), "stroke": ("mm", 1e3),
-         "ground_force": ("kN", 1e-3)})
 
-
-def _unit(ch: str):
-    base = ch.rstrip("0123456789").rstrip("_")
-    return UNITS.get(base, ("SI", 1.0))
+def _display(spec, ch: str) -> tuple[str, float]:
+    """(panel title, scale from SI) from the channel's declaration (``ChannelSpec.display``;
+    SI unit when it declares none)."""
+    c = spec.channel_spec(ch)
+    if c.display:
+        label, scale = c.display
+        return f"{ch}: {label}", scale
+    return f"{ch} [{c.unit}]", 1.0
 
 
 def _series(ev, e, name: str):
@@ -24,19 +27,16 @@ def _series(ev, e, name: str):
 
 
 def _plot_run(path: Path, ev, name: str, role: str, base, ext, ext_label: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     rd = ev.prepared[name]
+    spec = ev.campaign.spec()
     chans = list(rd.y)
-    fig, axes = plt.subplots(2, len(chans), figsize=(4.2 * len(chans), 6.0), sharex=True,
-                             squeeze=False, gridspec_kw={"height_ratios": [2, 1]})
+    fig = Figure(figsize=(4.2 * len(chans), 6.0))
+    axes = fig.subplots(2, len(chans), sharex=True, squeeze=False,
+                        gridspec_kw={"height_ratios": [2, 1]})
     tb, mb = _series(ev, base, name)
     te, me = _series(ev, ext, name) if ext is not None else (None, None)
     for j, c in enumerate(chans):
-        u, f = _unit(c)
+        title, f = _display(spec, c)
         ax, axr = axes[0, j], axes[1, j]
         ax.plot(tb * 1e3, rd.y[c] * f, "k.", ms=1.5, label="measured (filtered)")
         ax.plot(tb * 1e3, mb[c] * f, "C0-", lw=1.2, label="baseline")
@@ -44,7 +44,7 @@ def _plot_run(path: Path, ev, name: str, role: str, base, ext, ext_label: str) -
         if ext is not None:
             ax.plot(te * 1e3, me[c] * f, "C3--", lw=1.2, label=ext_label)
             axr.plot(te * 1e3, (me[c] - rd.y[c]) * f, "C3-", lw=0.8)
-        ax.set_title(f"{c} [{u}]")
+        ax.set_title(title)
         axr.set_xlabel("time from touchdown [ms]")
         axr.axhline(0, color="0.6", lw=0.5)
         ax.grid(alpha=0.3)
@@ -54,19 +54,14 @@ def _plot_run(path: Path, ev, name: str, role: str, base, ext, ext_label: str) -
     fig.suptitle(f"{name} ({role})")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
-    plt.close(fig)
 
 
 def _plot_ranking(path: Path, doc: dict) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     rk = doc["ranking"]
     if not rk:
         return
-    fig, ax = plt.subplots(figsize=(6, 0.5 + 0.45 * len(rk)))
+    fig = Figure(figsize=(6, 0.5 + 0.45 * len(rk)))
+    ax = fig.subplots()
     names = [e["cause"] for e in rk][::-1]
     vals = [100 * e["score"] for e in rk][::-1]
     ax.barh(names, vals, color=["C3" if n == doc["cause"] else "C0" for n in names])
@@ -74,7 +69,6 @@ def _plot_ranking(path: Path, doc: dict) -> None:
     ax.set_xlabel("error reduction vs baseline [%]")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
-    plt.close(fig)
 
 
 def _metrics(ev, e, iso: bool) -> dict:
@@ -89,14 +83,14 @@ def _metrics(ev, e, iso: bool) -> dict:
 
 def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = True) -> dict:
     """Write figures and report.md; return the per-run, per-channel metrics."""
-    system = camp.case_for(camp.runs[0]).system
+    spec = camp.spec()
     top = doc["ranking"][0] if doc["ranking"] else None
     ext_id = doc["cause"] or (top["cause"] if top else None)
     ext_label = (f"extended: {ext_id}" if doc["cause"] else f"best (not named): {ext_id}")
     ext_cal = ext_val = None
     if ext_id:
         params = next(e["params"] for e in doc["ranking"] if e["cause"] == ext_id)
-        cause = cause_for(ext_id, system)
+        cause = cause_for(ext_id, spec)
         ext_cal = ev.evaluate(cause, params, "calibrate", keep_traces=True)
         if base_val is not None:
             ext_val = ev.evaluate(cause, params, "validate", gains=ext_cal.gains,

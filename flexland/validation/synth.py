@@ -1,12 +1,15 @@
 """Synthetic campaigns with a hidden effect and a realistic sensor model.
 
-Truth: the case with hidden overrides (cause parameters, any dotted case key) or a model
-variant (:mod:`flexland.validation.variants`), simulated from touchdown, free fall before.
-Sensors (seeded): per-channel causal Butterworth anti-alias low-pass (cut-off drawn in
-[300, 800] Hz, not written to the campaign), gauge gains N(1, 1 %) plus optional stated gain
-errors, white noise (about 1 % of the channel range), 2 kHz sampling, and an unknown
-pre-trigger so that data time zero is 20-60 ms before touchdown. Runs differ in touchdown
-velocity and carriage mass; the first ~60 % calibrate, the rest validate.
+Truth: the case with hidden overrides (cause parameters, any dotted case key) or a model of
+the independent scipy engine (``--variant``, e.g. a physics variant the catalog does not
+parameterise), simulated from touchdown, free fall before (each channel's declared
+``free_fall_g``). Sensors (seeded): per-channel causal Butterworth anti-alias low-pass
+(cut-off drawn in [300, 800] Hz, not written to the campaign), gauge gains N(1, 1 %) plus
+optional stated gain errors, white noise (about 1 % of the channel range), 2 kHz sampling,
+and an unknown pre-trigger so that data time zero is 20-60 ms before touchdown. The
+channels are those the system declares ``measured``; runs differ in the conditions the
+system declares for campaigns (``SystemSpec.campaign_conditions``: run i takes value
+i mod n of each key); the first ~60 % calibrate, the rest validate.
 """
 from __future__ import annotations
 
@@ -16,14 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.api import load_case, simulate
+from flexland.analysis.runs import simulate
+from flexland.case import load_case
 from flexland.errors import UserInputError
+from flexland.systems.registry import system_of
 from flexland.validation import align
-from flexland.validation.causes import catalog
+from flexland.validation.causes import catalog, cause_for, is_applicable, not_applicable_reason
 
-CHANNELS = ("accel", "strut_force", "stroke", "ground_force")
-VELOCITIES_M_S = (2.0, 1.5, 2.5, 1.75, 2.25, 1.25, 2.75, 1.6, 2.4, 1.9)
-MASSES_KG = (1300.0, 1100.0, 1500.0, 1200.0, 1400.0)
+VARIANT_ENGINE = "scipy"  # the independent engine whose models serve as ``--variant`` truths
 
 
 @dataclass
@@ -37,10 +40,11 @@ class SensorModel:
     record_s: float = 0.56  # after touchdown
 
 
-def split_params(causes: list, params: dict) -> tuple[dict, dict]:
-    """Assign ``--param`` keys to causes (by parameter name) or keep them as plain dotted
-    case keys. Returns ({cause id: values}, plain overrides)."""
-    reg = catalog()
+def split_params(causes: list, params: dict, spec) -> tuple[dict, dict]:
+    """Assign ``--param`` keys to causes (by parameter name, as system ``spec`` declares
+    them) or keep them as plain dotted case keys. Returns ({cause id: values}, plain
+    overrides)."""
+    reg = {c: cause_for(c, spec) for c in causes}
     per_cause: dict = {c: {} for c in causes}
     plain = {}
     for key, v in params.items():
@@ -53,31 +57,28 @@ def split_params(causes: list, params: dict) -> tuple[dict, dict]:
             raise UserInputError(f"--param {key}: not a parameter of {', '.join(causes) or 'any cause'}"
                                  f" and not a dotted case key")
     for c, vals in per_cause.items():
-        cause = reg[c]
-        for p in cause.params:
+        for p in reg[c].params:
             if p.name not in vals:
                 raise UserInputError(f"--cause {c}: missing --param {p.name}=VALUE "
                                      f"(bounds {p.lo:g}..{p.hi:g})")
     return per_cause, plain
 
 
-def truth_overrides(case, per_cause: dict, plain: dict) -> dict:
-    reg = catalog()
+def truth_overrides(case, per_cause: dict, plain: dict, spec) -> dict:
     ov = {}
     for c, vals in per_cause.items():
-        ov.update(reg[c].overrides(case, vals))
+        ov.update(cause_for(c, spec).overrides(case, vals))
     ov.update(plain)
     return ov
 
 
-def conditions(n_runs: int, vary_mass: bool = True) -> list:
-    out = []
-    for i in range(n_runs):
-        cond = {"drop.touchdown_velocity_m_s": VELOCITIES_M_S[i % len(VELOCITIES_M_S)]}
-        if vary_mass:
-            cond["carriage.mass_kg"] = MASSES_KG[(i * 2) % len(MASSES_KG)]
-        out.append(cond)
-    return out
+def conditions(spec, n_runs: int, vary_all: bool = True) -> list:
+    """Run i's condition: value i mod n of each campaign condition key of the system
+    (only the first key with ``vary_all`` false)."""
+    items = list(spec.campaign_conditions.items())
+    if not vary_all:
+        items = items[:1]
+    return [{k: vals[i % len(vals)] for k, vals in items} for i in range(n_runs)]
 
 
 def _truth(case_source, cond: dict, hidden: dict, variant, variant_params, record_s: float):
@@ -87,13 +88,12 @@ def _truth(case_source, cond: dict, hidden: dict, variant, variant_params, recor
     ov["simulation.end_time_s"] = record_s
     case = load_case(case_source, ov)
     if variant:
-        from flexland.engine.scipy_ref.drop_rig_variants import simulate_variant
-
-        return case, simulate_variant(case, variant, variant_params or {})
+        return case, simulate(case, model=variant, engine=VARIANT_ENGINE,
+                              options=dict(variant_params or {}))
     return base, simulate(case)
 
 
-def _measure(res, gravity: float, sensor: SensorModel, rng) -> tuple[np.ndarray, dict, dict]:
+def _measure(res, channels, gravity: float, sensor: SensorModel, rng) -> tuple[np.ndarray, dict, dict]:
     t = np.asarray(res.time_s, float)
     dt = float(np.median(np.diff(t)))
     pre = rng.uniform(*sensor.pre_trigger_s_range)
@@ -102,9 +102,9 @@ def _measure(res, gravity: float, sensor: SensorModel, rng) -> tuple[np.ndarray,
     step = int(round(1.0 / (sensor.sample_hz * dt)))
     idx = np.arange(0, len(tt), step)
     data, hidden = {}, {}
-    for ch in CHANNELS:
+    for ch in channels:
         y = np.asarray(res.channels[ch], float)
-        y = np.concatenate([np.full(n_pre, -gravity if ch == "accel" else 0.0), y])
+        y = np.concatenate([np.full(n_pre, align.free_fall_value(res.specs[ch], gravity)), y])
         fc = rng.uniform(*sensor.lowpass_hz_range)
         y = align.lowpass(y, 1.0 / dt, fc, order=2, zero_phase=False)
         gain = rng.normal(1.0, sensor.gain_sigma) * sensor.gain_errors.get(ch, 1.0)
@@ -118,37 +118,44 @@ def _measure(res, gravity: float, sensor: SensorModel, rng) -> tuple[np.ndarray,
 def synth_campaign(case_source, out_dir, causes=(), params=None, seed: int = 0, n_runs: int = 5,
                    sensor: SensorModel | None = None, variant: str | None = None,
                    variant_params: dict | None = None, n_validate: int | None = None,
-                   vary_mass: bool = True) -> Path:
+                   vary_all: bool = True) -> Path:
     """Write ``campaign.toml`` + ``run_NN.csv`` (+ ``truth.json``, which diagnose ignores)
-    into ``out_dir``; return the directory."""
+    into ``out_dir``; return the directory. ``vary_all`` false: runs differ in the first
+    campaign condition of the system only."""
     causes = [c for c in causes if c and c != "none"]
+    spec = system_of(load_case(case_source))
     reg = catalog()
     for c in causes:
         if c not in reg:
             raise UserInputError(f"--cause {c!r}: expected one of {', '.join(reg)} or none")
-        if not reg[c].applicable(load_case(case_source).system):
-            raise UserInputError(f"--cause {c}: not applicable: {reg[c].not_applicable_reason}")
+        if not is_applicable(c, spec):
+            raise UserInputError(f"--cause {c}: not applicable: {not_applicable_reason(c, spec)}")
+    if variant and not spec.supports(variant, VARIANT_ENGINE):
+        offered = spec.engines.get(VARIANT_ENGINE, ())
+        raise UserInputError(f"--variant {variant!r}: expected one of {', '.join(offered) or '(none)'}"
+                             f" (models of the {VARIANT_ENGINE} engine for system {spec.name})")
     if n_runs < 2:
         raise UserInputError(f"--runs {n_runs}: expected >= 2 (calibrate and validate runs)")
-    per_cause, plain = split_params(causes, dict(params or {}))
+    per_cause, plain = split_params(causes, dict(params or {}), spec)
+    channels = spec.measured_channels()
     sensor = sensor or SensorModel()
     rng = np.random.default_rng(seed)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n_val = n_validate if n_validate is not None else max(1, round(0.4 * n_runs))
-    conds = conditions(n_runs, vary_mass)
+    conds = conditions(spec, n_runs, vary_all)
     lines = [f'case = "{case_source}"',
              f'description = "synthetic campaign (seed {seed}); truth in truth.json"', ""]
     truth_runs = []
     for i, cond in enumerate(conds, start=1):
         base = load_case(case_source, dict(cond))
-        hidden = truth_overrides(base, per_cause, plain)
+        hidden = truth_overrides(base, per_cause, plain, spec)
         case, res = _truth(case_source, cond, hidden, variant, variant_params,
                            sensor.record_s)
-        t, data, meta = _measure(res, case.drop.gravity_m_s2, sensor, rng)
+        t, data, meta = _measure(res, channels, spec.gravity_m_s2(case), sensor, rng)
         name = f"run_{i:02d}"
-        header = ",".join(("time",) + CHANNELS)
-        np.savetxt(out / f"{name}.csv", np.column_stack([t] + [data[c] for c in CHANNELS]),
+        header = ",".join(("time",) + channels)
+        np.savetxt(out / f"{name}.csv", np.column_stack([t] + [data[c] for c in channels]),
                    delimiter=",", header=header, comments="", fmt="%.8g")
         role = "validate" if i > n_runs - n_val else "calibrate"
         lines += ["[[run]]", f'file = "{name}.csv"', f'role = "{role}"', "[run.condition]"]

@@ -4,12 +4,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexland.api import load_case, simulate
+from flexland.api import get_system, load_case, simulate
 from flexland.validation import align
 from flexland.validation.campaign import Run
 from flexland.validation.metrics import iso18571, nrmse, peak_errors, sprague_geers
 
 CHANNELS = ["accel", "strut_force", "stroke", "ground_force"]
+ONSET = align.onset_groups(get_system("drop_rig"))
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def _measured(res, offset_s, gains, noise, seed=0):
 def test_offset_and_gain_recovered(nominal, offset_s):
     run = _measured(nominal, offset_s, {"strut_force": 1.1}, noise=0.01)
     traces = align.model_traces(nominal, CHANNELS, 150.0, {}, 9.81)
-    rd = align.prepare_run(run, traces, 150.0, 0.25)
+    rd = align.prepare_run(run, traces, 150.0, 0.25, ONSET)
     assert abs(rd.offset0_s - offset_s) < 2e-3  # onset detection seed
     res, offs, gains, _ = align.profile_nuisance([rd], [traces], set())
     assert abs(offs[0] - offset_s) < 2.5e-4  # refined below half a sample (0.5 ms)
@@ -56,7 +57,7 @@ def test_offset_and_gain_recovered(nominal, offset_s):
 def test_fixed_gain_is_not_fitted(nominal):
     run = _measured(nominal, 0.03, {"stroke": 1.1}, noise=0.0)
     traces = align.model_traces(nominal, CHANNELS, 150.0, {}, 9.81)
-    rd = align.prepare_run(run, traces, 150.0, 0.25)
+    rd = align.prepare_run(run, traces, 150.0, 0.25, ONSET)
     _, _, gains, prior = align.profile_nuisance([rd], [traces], {"stroke"})
     assert gains["stroke"] == 1.0 and len(prior) == 3
 
@@ -90,6 +91,20 @@ def test_iso18571_rates_identical_higher_than_shifted():
     off = iso18571(t, 1.3 * np.sin(2 * np.pi * 10 * (t - 0.01)) * np.exp(-10 * t), d)
     assert same == pytest.approx(1.0, abs=1e-6)
     assert off < 0.9
+
+
+def test_onset_channel_follows_the_declared_order():
+    assert ONSET[0] == {"stroke"}
+    assert align.onset_channel(["accel", "strut_force"], ONSET) == "strut_force"
+    lander = align.onset_groups(get_system("rlv_lander"))
+    assert lander[0] == {"stroke", "stroke_1", "stroke_2", "stroke_3", "stroke_4"}  # no stroke_rate
+    assert align.onset_channel(["accel", "stroke_rate_1", "stroke_2"], lander) == "stroke_2"
+
+
+def test_free_fall_prefix_from_channel_declarations(nominal):
+    tr = align.model_traces(nominal, CHANNELS, 1e4, {}, 9.81)
+    pre = tr["accel"].t < -1e-3
+    assert np.all(tr["accel"].y[pre] == -9.81) and np.all(tr["stroke"].y[pre] == 0.0)
 
 
 def test_stated_sensor_lowpass_is_applied_to_the_model(nominal):

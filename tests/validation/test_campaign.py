@@ -8,6 +8,7 @@ import pytest
 
 from flexland.cli import main as cli_main
 from flexland.errors import UserInputError
+from flexland.systems.registry import get_system
 from flexland.validation.campaign import load_campaign, parse_peak_key
 
 TOML = """case = "drop_rig"
@@ -109,11 +110,37 @@ def test_peaks_campaign_inline_and_table(tmp_path):
         load_campaign(d)
 
 
+def _peak(key, system="drop_rig"):
+    m = parse_peak_key(key, get_system(system))
+    return None if m is None else (m.channel, m.reduce, 1.0 / m.scale)
+
+
 def test_peak_keys():
-    assert parse_peak_key("peak_accel_g") == ("accel", "max", 9.80665)
-    assert parse_peak_key("peak_strut_force_1_n") == ("strut_force_1", "max", 1.0)
-    assert parse_peak_key("max_stroke_m")[0] == "stroke"
-    assert parse_peak_key("peak_speed_m") is None
+    assert _peak("peak_accel_g") == ("accel", "max", 9.80665)
+    assert _peak("peak_strut_force_1_n", "rlv_lander") == ("strut_force_1", "max", 1.0)
+    assert _peak("max_stroke_m")[0] == "stroke"
+    assert _peak("peak_speed_m") is None
+    # resolved against the system's declarations: the rig has no legs, units must match
+    assert _peak("peak_strut_force_1_n") is None
+    assert _peak("peak_stroke_n") is None
+    assert _peak("peak_strut_force_n", "rlv_lander")[0] == "strut_force_1"  # headline: leg No. 1
+    assert _peak("max_ground_force_3_n", "rlv_lander") == ("ground_force_3", "max", 1.0)
+
+
+def test_undeclared_peak_key_and_channel_name_file_key_and_expectation(tmp_path):
+    d = _write(tmp_path / "c", _good_csv().replace("accel,stroke", "accel,stroke_1"))
+    with pytest.raises(UserInputError) as exc:
+        load_campaign(d)
+    msg = str(exc.value)
+    assert "run_01.csv" in msg and "'stroke_1'" in msg and "system drop_rig declares" in msg
+    assert "\n" not in msg
+    (d / "campaign.toml").write_text('case = "drop_rig"\n[[run]]\nname = "a"\n'
+                                     'peaks = {peak_strut_force_2_n = 5e4}\n')
+    with pytest.raises(UserInputError) as exc:
+        load_campaign(d)
+    msg = str(exc.value)
+    assert "campaign.toml: run 1" in msg and "peak_strut_force_2_n" in msg
+    assert "peak_accel_g" in msg and "\n" not in msg
 
 
 def test_seed000_table2_campaign_loads():

@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexland.api import load_case, simulate
-from flexland.validation.causes import ALL_IDS, applicable_causes, catalog
+from flexland.api import all_systems, get_system, load_case, simulate
+from flexland.errors import UserInputError
+from flexland.validation.causes import (ALL_IDS, applicable_causes, catalog, cause_for,
+                                        is_applicable, not_applicable, not_applicable_reason)
 
 
 def test_ids_and_applicability():
@@ -15,18 +17,25 @@ def test_ids_and_applicability():
     rig = {c.id for c in applicable_causes("drop_rig")}
     assert rig == {"gas_polytropic_exponent", "orifice_damping", "seal_friction",
                    "structural_flexibility", "ground_compliance"}
+    assert rig == {c.id for c in applicable_causes(get_system("drop_rig"))}  # name or spec
     for cid in ("footpad_friction", "elastomer_hysteresis"):
-        assert not reg[cid].applicable("drop_rig") and reg[cid].not_applicable_reason
+        assert not is_applicable(cid, "drop_rig") and not_applicable_reason(cid, "drop_rig")
+    assert set(not_applicable("drop_rig")) == {"footpad_friction", "elastomer_hysteresis"}
     for c in reg.values():
         assert c.meaning and "\n" not in c.meaning
-        for p in c.params:
-            assert p.lo < p.hi
-            assert p.value(p.unit_of(0.5 * (p.lo + p.hi))) == pytest.approx(0.5 * (p.lo + p.hi))
+    for spec in all_systems().values():
+        assert set(spec.causes) | set(not_applicable(spec)) == set(ALL_IDS)
+        for c in applicable_causes(spec):
+            for p in c.params:
+                assert p.lo < p.hi
+                assert p.value(p.unit_of(0.5 * (p.lo + p.hi))) == pytest.approx(0.5 * (p.lo + p.hi))
+    with pytest.raises(UserInputError, match="not applicable to system drop_rig"):
+        cause_for("footpad_friction", "drop_rig")
 
 
 @pytest.mark.parametrize("cause", [c.id for c in applicable_causes("drop_rig")])
 def test_overrides_valid_at_bounds(cause):
-    c = catalog()[cause]
+    c = cause_for(cause, "drop_rig")
     base = load_case("drop_rig")
     for u in (0.0, 1.0):
         vals = {p.name: p.value(u) for p in c.params}
@@ -34,7 +43,7 @@ def test_overrides_valid_at_bounds(cause):
 
 
 def test_orifice_scale_scales_damping_force():
-    c = catalog()["orifice_damping"]
+    c = cause_for("orifice_damping", "drop_rig")
     base = load_case("drop_rig")
     ov = c.overrides(base, {"orifice_force_scale": 2.0})
     case = load_case("drop_rig", ov)
@@ -47,7 +56,7 @@ def test_orifice_scale_scales_damping_force():
 
 def test_structural_flexibility_slows_the_onset():
     """Signature used to seed/explain: a series compliance delays the accel rise."""
-    c = catalog()["structural_flexibility"]
+    c = cause_for("structural_flexibility", "drop_rig")
     base = load_case("drop_rig", {"simulation.end_time_s": 0.05})
     flex = load_case("drop_rig", dict(c.overrides(base, {"structure.compliance_m_n": 3e-7,
                                                          "structure.damping_ratio": 0.05}),
@@ -61,8 +70,6 @@ def test_structural_flexibility_slows_the_onset():
 
 
 def test_lander_gets_flexible_model_switch_and_footpad_friction():
-    from flexland.validation.causes import cause_for
-
     lander = {c.id: c for c in applicable_causes("rlv_lander")}
     assert "footpad_friction" in lander and "elastomer_hysteresis" not in lander
     flex = cause_for("structural_flexibility", "rlv_lander")

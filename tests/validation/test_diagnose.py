@@ -10,8 +10,10 @@ import json
 import pytest
 
 from flexland.cli import main as cli_main
-from flexland.validation import scenarios as S
 from flexland.validation.diagnose import diagnose
+from tests.support.diagnosis_scenarios import (CAUSE_IDS, build, gain_error_scenario,
+                                               lowpass_artefact_scenario, null_scenario,
+                                               single_cause, two_effect_scenario, variant_scenario)
 
 SEED = 0
 RUNS = 3
@@ -19,13 +21,13 @@ RECORD_S = 0.38
 
 
 def _diagnose(scn, tmp_path_factory):
-    d = S.build(scn, tmp_path_factory.mktemp(scn.name), SEED, RUNS, RECORD_S)
+    d = build(scn, tmp_path_factory.mktemp(scn.name), SEED, RUNS, RECORD_S)
     return diagnose(d, None, workers=2, report=False, quiet=True)
 
 
-@pytest.mark.parametrize("cause", S.CAUSE_IDS)
+@pytest.mark.parametrize("cause", CAUSE_IDS)
 def test_hidden_cause_named_and_validate_error_halved(cause, tmp_path_factory):
-    scn = S.single_cause(cause, SEED)
+    scn = single_cause(cause, SEED)
     doc = _diagnose(scn, tmp_path_factory)
     assert doc["ranking"][0]["cause"] == cause, [(e["cause"], e["score"]) for e in doc["ranking"]]
     assert doc["cause"] == cause
@@ -33,8 +35,8 @@ def test_hidden_cause_named_and_validate_error_halved(cause, tmp_path_factory):
     assert doc["extended"]["validate_error"] <= 0.5 * doc["baseline"]["validate_error"]
 
 
-@pytest.mark.parametrize("scn", [S.null_scenario(SEED), S.gain_error_scenario(SEED),
-                                 S.lowpass_artefact_scenario(SEED)], ids=lambda s: s.name)
+@pytest.mark.parametrize("scn", [null_scenario(SEED), gain_error_scenario(SEED),
+                                 lowpass_artefact_scenario(SEED)], ids=lambda s: s.name)
 def test_nominal_physics_and_gauge_gain_error_give_null(scn, tmp_path_factory):
     doc = _diagnose(scn, tmp_path_factory)
     assert doc["cause"] is None, doc["decision"]["reason"]
@@ -51,14 +53,14 @@ def test_nominal_physics_and_gauge_gain_error_give_null(scn, tmp_path_factory):
 def test_model_variant_not_in_catalog_is_explained(tmp_path_factory):
     """Data from a rate-dependent gas exponent (scipy model variant); the catalog fits a
     constant exponent: not an inverse crime, the cause must still be named."""
-    scn = S.variant_scenario(SEED)
+    scn = variant_scenario(SEED)
     doc = _diagnose(scn, tmp_path_factory)
     assert doc["cause"] == "gas_polytropic_exponent", [(e["cause"], e["score"]) for e in doc["ranking"]]
     assert doc["gain"] >= 0.5
 
 
 def test_two_effects_larger_ranks_first(tmp_path_factory):
-    scn = S.two_effect_scenario(SEED)
+    scn = two_effect_scenario(SEED)
     doc = _diagnose(scn, tmp_path_factory)
     assert doc["cause"] == "seal_friction"
     fitted = doc["ranking"][0]["params"]["buffer.seal_friction_n"]
@@ -79,7 +81,7 @@ def test_cli_synth_then_diagnose_writes_schema_and_report(tmp_path, capsys):
     assert doc["cause"] == "seal_friction"
     for e in doc["ranking"]:
         assert {"cause", "params", "score", "evidence"} <= set(e) and e["evidence"]
-    assert {e["cause"] for e in doc["ranking"]} == set(S.CAUSE_IDS)
+    assert {e["cause"] for e in doc["ranking"]} == set(CAUSE_IDS)
     assert set(doc["not_applicable"]) == {"footpad_friction", "elastomer_hysteresis"}
     rep = (out / "report.md").read_text()
     assert "seal_friction" in rep and "ranking.png" in rep and (out / "ranking.png").is_file()

@@ -1,4 +1,5 @@
-"""Seeded hidden-effect scenarios of the drop rig, shared by the tests and the benchmark.
+"""Seeded hidden-effect scenarios of the drop rig, shared by the tests
+(``tests/validation/test_diagnose.py``) and the benchmark (``benchmarks/bench_diagnose.py``).
 
 Each scenario draws a random magnitude for its hidden effect (large enough to be a real
 model error, well inside the catalog bounds) and builds a synthetic campaign with
