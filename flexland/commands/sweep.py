@@ -23,7 +23,8 @@ def add_parser(sub):
                    help="integer case key set to an independent seed per sample")
     p.add_argument("--study", metavar="STUDY.toml", help="study file (case, [vary], [dist], "
                    "[design], [set], [[surface]]); CLI options add to it")
-    p.add_argument("--model", default=None, help="rigid (default) or flexible")
+    p.add_argument("--model", default=None, help="a model of the case's system: rigid (default) "
+                   "or e.g. flexible")
     e = p.add_mutually_exclusive_group()
     e.add_argument("--workers", type=int, metavar="N",
                    help="local worker processes (default: all cores; 0 = in-process)")
@@ -32,8 +33,8 @@ def add_parser(sub):
                    help="fit a response surface (FORM nsf|quadratic|cubic, default nsf) of a "
                    "metric, e.g. peak_ground_force_n:nsf")
     p.add_argument("--metric", action="append", default=[], metavar="MODE:CHANNEL",
-                   help="extra metric per sample, MODE min|max|absmax over a channel (all legs),"
-                   " e.g. min:stability_margin")
+                   help="extra metric per sample <MODE>_<CHANNEL>, MODE min|max|absmax over a "
+                   "channel the case's system declares (over all members of a family)")
     p.add_argument("--limit", action="append", default=[], metavar="METRIC<VALUE",
                    help="design limit (acceptable region) for exceedance probabilities, e.g. "
                    "'peak_accel_g<4' or 'max_stroke_m<=0.185'")
@@ -61,7 +62,7 @@ def main(args) -> int:
     for text in args.surface:
         resp, _, form = text.partition(":")
         extra.append(SurfaceSpec(resp, form or "nsf", ()))
-        check_surface(extra[-1], spec.design.keys, spec.channel_metrics, f"--surface {text!r}")
+        check_surface(extra[-1], spec.design.keys, spec.known_metrics(), f"--surface {text!r}")
     if extra:
         spec = dataclasses.replace(spec, surfaces=spec.surfaces + tuple(extra))
     if args.dry_run:

@@ -10,18 +10,29 @@ Dask is optional: it is imported only when a Dask executor is made.
 """
 from __future__ import annotations
 
+import collections
 import concurrent.futures as cf
+import dataclasses
+import importlib
 import multiprocessing
 import os
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 from typing import Iterable, Iterator
 
+import numpy as np
+
+from flexland.api import run_case
+from flexland.case import load_case
+from flexland.engine.base import ENGINES
+from flexland.errors import UserInputError
+from flexland.results import ENERGY_ERROR
+
 DASK_HINT = "pip install 'dask[distributed]>=2024.1'"
-
-
 EXTREMA = ("min", "max", "absmax")
-AUTO_CHANNEL_METRICS = (("min", "stability_margin"),)   # added when the channel exists
+ENERGY_METRIC = ENERGY_ERROR  # study column: max |energy error| / impact energy
 
 
 @dataclass(frozen=True)
@@ -44,53 +55,36 @@ def _num(v) -> float:
 
 
 def metrics_from_summary(summary: dict) -> dict:
-    """The study metrics of one run: envelope over legs for multi-leg systems, plus any
-    scalar top-level summary figure (e.g. a stability margin) other systems add."""
-    peaks = summary.get("peaks", {})
-
-    def env(name):
-        vals = [p["value"] for k, p in peaks.items()
-                if (k == name or k.startswith(name + "_")) and not k.startswith(name + "_rate")]
-        return max(vals) if vals else float("nan")
-
-    out = {"peak_accel_g": _num(summary.get("peak_accel_g")),
-           "peak_strut_force_n": env("strut_force"),
-           "max_stroke_m": env("stroke"),
-           "peak_ground_force_n": env("ground_force"),
-           "energy_error": _num(summary.get("energy", {}).get("relative_error"))}
-    skip = {"wall_time_s", "peak_accel_g"}
-    for k, v in summary.items():
-        if k not in skip and isinstance(v, (int, float)) and not isinstance(v, bool):
-            out.setdefault(k, float(v))
+    """The study metrics of one run: the system's declared study metrics (summary.json's
+    ``study_metrics``, e.g. envelopes over legs) and the relative energy-balance error."""
+    out = {k: _num(v) for k, v in summary.get("study_metrics", {}).items()}
+    out[ENERGY_METRIC] = _num(summary.get("energy", {}).get("relative_error"))
     return out
 
 
+def _absmax(a):
+    return np.max(np.abs(a))
+
+
 def channel_extrema(result, wanted) -> tuple[dict, dict]:
-    """``(mode, channel)`` → value over the channel, or over all its legs (``channel_N``)."""
+    """``(mode, channel)`` -> metric ``<mode>_<channel>``: the extreme sample of the channel,
+    or of all members of the family ``channel`` (:meth:`Result.family`); NaN when absent."""
     values, units = {}, {}
-    for mode, name in tuple(wanted) + AUTO_CHANNEL_METRICS:
-        keys = [k for k in result.channels
-                if k == name or (k.startswith(name + "_") and k[len(name) + 1:].isdigit())]
+    fns = {"min": np.min, "max": np.max, "absmax": _absmax}
+    for mode, name in wanted:
+        keys = result.family(name)
         metric = f"{mode}_{name}"
         if not keys:
-            if (mode, name) in wanted:
-                values[metric] = float("nan")
+            values[metric] = float("nan")
             continue
-        import numpy as np
-
-        arrs = [np.asarray(result.channels[k], float) for k in keys]
-        fn = {"min": np.min, "max": np.max, "absmax": lambda a: np.max(np.abs(a))}[mode]
-        values[metric] = float(fn([fn(a) for a in arrs]))
+        fn = fns[mode]
+        values[metric] = float(fn([fn(np.asarray(result.channels[k], float)) for k in keys]))
         units[metric] = result.units.get(keys[0], "")
     return values, units
 
 
 def load_sample_case(case_raw: dict, source_dir: str, overrides):
     """The case of one sample: raw case data + overrides, paths relative to ``source_dir``."""
-    import dataclasses
-
-    from flexland.case import load_case
-
     case = load_case(case_raw, overrides)
     if hasattr(case, "source_dir"):
         case = dataclasses.replace(case, source_dir=source_dir)
@@ -101,8 +95,6 @@ def run_sample(task: Task) -> dict:
     """Run one sample; never raises. Returns {sample, status, reason, metrics, wall_time_s}."""
     t0, c0 = time.perf_counter(), time.process_time()
     try:
-        from flexland.api import run_case
-
         case = load_sample_case(task.case_raw, task.source_dir, task.overrides)
         result, summary = run_case(case, model=task.model)
         metrics = metrics_from_summary(summary)
@@ -167,10 +159,6 @@ class LocalExecutor:
         list(self._pool.map(_warm, range(self.workers)))
 
     def map_unordered(self, fn, tasks: Iterable) -> Iterator[dict]:
-        import collections
-        import shutil
-        import tempfile
-
         marks = tempfile.mkdtemp(prefix="flexland-pool-")
         queue, isolate = collections.deque(tasks), collections.deque()
         try:
@@ -193,7 +181,8 @@ class LocalExecutor:
                     if alone:
                         yield _died(left[0])
                     else:
-                        started = {int(n) for n in os.listdir(marks) if n.isdigit()}
+                        started = {t.sample for t in left
+                                   if os.path.exists(os.path.join(marks, str(t.sample)))}
                         isolate.extend(t for t in left if t.sample in started)
                         queue.extend(t for t in left if t.sample not in started)
                     for n in os.listdir(marks):
@@ -221,10 +210,6 @@ def _died(task) -> dict:
 
 
 def _warm(_):
-    import importlib
-
-    from flexland.engine.base import ENGINES
-
     for module in ENGINES.values():  # the simulator backends' own packages
         importlib.import_module(module)
     return os.getpid()
@@ -236,10 +221,8 @@ class DaskExecutor:
 
     def __init__(self, address: str | None = None, client=None, cluster=None):
         try:
-            import distributed
+            import distributed  # optional at run time: imported only when a Dask executor is made
         except ImportError:
-            from flexland.errors import UserInputError
-
             raise UserInputError(f"--scheduler needs Dask: {DASK_HINT}") from None
         self._distributed = distributed
         self._address, self._client, self._cluster = address, client, cluster
@@ -252,8 +235,6 @@ class DaskExecutor:
             try:
                 self._client = self._distributed.Client(target, timeout="10s")
             except (OSError, TimeoutError) as exc:
-                from flexland.errors import UserInputError
-
                 raise UserInputError(f"--scheduler {self._address!r}: cannot connect "
                                      f"({_one_line(exc)})") from None
         self.workers = sum(w.get("nthreads", 1) for w in

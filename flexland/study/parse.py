@@ -7,8 +7,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from flexland.case import read_toml
 from flexland.errors import UserInputError
 from flexland.study import design as D
+from flexland.study.executors import EXTREMA
+from flexland.study.stats import parse_limit
 
 VARY_SYNTAX = "expected KEY=START:STOP:NUM, KEY=START:STOP (lhs/mc) or KEY=V1,V2,..."
 DIST_SYNTAX = ("expected KEY=uniform:LOW:HIGH, KEY=normal:MEAN:STD or "
@@ -17,7 +20,7 @@ DIST_SYNTAX = ("expected KEY=uniform:LOW:HIGH, KEY=normal:MEAN:STD or "
 
 @dataclass(frozen=True)
 class SurfaceSpec:
-    response: str = "peak_accel_g"
+    response: str = ""  # a study metric; "" = the system's first study metric (build_spec)
     form: str = "nsf"
     keys: tuple[str, ...] = ()
 
@@ -123,18 +126,14 @@ def _dist_from_toml(key: str, val, where: str) -> D.Distribution:
 
 
 def parse_metric(text: str, where: str = "--metric") -> tuple[str, str]:
-    from flexland.study.executors import EXTREMA
-
     mode, _, chan = text.partition(":")
     if mode not in EXTREMA or not chan.strip():
         raise UserInputError(f"{where} {text!r}: expected MODE:CHANNEL with MODE one of "
-                             f"{', '.join(EXTREMA)} (e.g. min:stability_margin)")
+                             f"{', '.join(EXTREMA)} and CHANNEL a declared channel or family")
     return mode, chan.strip()
 
 
 def _post_from_toml(raw: dict, where: str):
-    from flexland.study.stats import parse_limit
-
     metrics = []
     for mode, chans in raw.get("metrics", {}).items():
         for c in (chans if isinstance(chans, list) else [chans]):
@@ -152,8 +151,6 @@ _DESIGN_KEYS = ("method", "samples", "seed", "sample_seed_key")
 
 def _read_study(study) -> dict:
     """A study TOML file as the pieces ``build_spec`` combines with the CLI arguments."""
-    from flexland.case import read_toml
-
     out = {"vary": {}, "dist": {}, "set": {}, "design": {}, "surfaces": [], "case": None,
            "model": None, "name": "study", "metrics": [], "limits": [], "reference": {}}
     if not study:
@@ -178,7 +175,7 @@ def _read_study(study) -> dict:
         bad = sorted(set(t) - {"response", "form", "keys"})
         if bad:
             raise UserInputError(f"{where}: [[surface]] unknown key '{bad[0]}'")
-        out["surfaces"].append(SurfaceSpec(t.get("response", "peak_accel_g"),
+        out["surfaces"].append(SurfaceSpec(t.get("response", ""),
                                            t.get("form", "nsf"), tuple(t.get("keys", ()))))
     return out
 

@@ -9,7 +9,7 @@ import numpy as np
 from flexland.errors import UserInputError
 from flexland.study.response_surface import fit_surface, plot_surface
 from flexland.study.stats import exceedance, plot_distributions
-from flexland.study.store import METRIC_UNITS, _atomic_write_text, metric_names, metric_units
+from flexland.study.store import WALL_TIME, _atomic_write_text
 
 
 def surface_data(spec, records: dict, keys, response: str):
@@ -25,12 +25,13 @@ def surface_data(spec, records: dict, keys, response: str):
 def fit_study_surfaces(spec, records: dict, out_dir: Path, surfaces) -> list[dict]:
     """Fit and plot every requested surface; a surface that cannot be fitted is reported."""
     out = []
+    units = spec.metric_units(records.values())
     for n, s in enumerate(surfaces):
         keys = tuple(s.keys) or tuple(k for k in spec.design.keys if k != spec.seed_key)
         x, y = surface_data(spec, records, keys, s.response)
         entry = {"form": s.form, "response": s.response, "keys": list(keys)}
         try:
-            if s.response not in metric_names(records.values()):
+            if s.response not in spec.metric_names(records.values()):
                 raise UserInputError(f"unknown response {s.response!r}")
             fit = fit_surface(x, y, s.form, keys, s.response, seed=spec.design.seed or 0)
         except UserInputError as exc:
@@ -38,7 +39,7 @@ def fit_study_surfaces(spec, records: dict, out_dir: Path, surfaces) -> list[dic
             out.append(entry)
             continue
         fig = f"surface_{n}_{s.response}_{s.form}.png"
-        plot_surface(fit, x, y, out_dir / fig, unit=METRIC_UNITS.get(s.response, ""))
+        plot_surface(fit, x, y, out_dir / fig, unit=units.get(s.response, ""))
         entry.update(fit.summary())
         entry["figure"] = fig
         out.append(entry)
@@ -49,7 +50,7 @@ def write_report(outcome, spec) -> dict:
     out_dir = Path(outcome.out_dir)
     records = outcome.records
     n = spec.design.n_samples
-    metrics = metric_names(records.values())
+    metrics = spec.metric_names(records.values())
     lines = [f"# Study `{spec.name}`", "",
              f"- base case: `{spec.case_path}`, model `{spec.model}`",
              f"- design: {spec.design.method}, {n} samples"
@@ -66,10 +67,10 @@ def write_report(outcome, spec) -> dict:
               + (" reference |" if ref else ""),
               "|---" * (9 + bool(ref)) + "|"]
     ok = [r for r in records.values() if r["status"] == "ok"]
-    units = metric_units(records.values())
+    units = spec.metric_units(records.values())
     columns = {}
     for m in metrics:
-        v = np.array([r["wall_time_s"] if m == "wall_time_s" else r["metrics"].get(m, np.nan)
+        v = np.array([r[WALL_TIME] if m == WALL_TIME else r["metrics"].get(m, np.nan)
                       for r in ok], float)
         v = v[np.isfinite(v)]
         if not v.size:
@@ -113,7 +114,7 @@ def write_report(outcome, spec) -> dict:
 
 def _distribution_section(lines, spec, columns, outcome, units, out_dir) -> dict:
     """Exceedance probabilities of the design limits and the metric histograms."""
-    shown = [m for m in columns if m != "wall_time_s"]
+    shown = [m for m in columns if m != WALL_TIME]
     limits = list(spec.limits)
     stats = {"n_samples": spec.design.n_samples, "n_ok": outcome.n_ok,
              "n_failed": outcome.n_failed, "limits": []}

@@ -12,7 +12,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tqdm import tqdm
+
 from flexland.study.executors import Task, make_executor, run_sample
+from flexland.study.report import write_report
 from flexland.study.store import StudyStore, check_backend
 
 
@@ -65,8 +68,6 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
                                {"summary_csv": store.dir / "summary.csv",
                                 "results_nc": store.dir / "results.nc"})
             if report:
-                from flexland.study.report import write_report
-
                 out.files.update(write_report(out, spec))
         finally:
             store.release()
@@ -74,8 +75,6 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
 
 
 def _run_todo(spec, executor, store, done, todo, fn, progress) -> int:
-    from tqdm import tqdm
-
     n = spec.design.n_samples
     bar = tqdm(total=n, initial=n - len(todo), file=sys.stderr, unit="sample",
                desc=f"sweep {spec.name}", disable=not progress, dynamic_ncols=True)

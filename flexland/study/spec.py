@@ -2,8 +2,8 @@
 
 Built from CLI strings (``--vary``, ``--dist``, ``--set``) and/or a study TOML file::
 
-    case = "../drop_rig.toml"          # relative to the study file
-    model = "rigid"
+    case = "../<case>.toml"            # relative to the study file (or a case name)
+    model = "rigid"                    # a model the case's system offers
     [design]
     method = "grid"                    # grid | lhs | mc
     samples = 20                       # lhs / mc
@@ -12,40 +12,55 @@ Built from CLI strings (``--vary``, ``--dist``, ``--set``) and/or a study TOML f
     [set]                              # fixed overrides for every sample
     "simulation.end_time_s" = 0.3
     [vary]                             # grid levels, or uniform bounds for lhs / mc
-    "drop.touchdown_velocity_m_s" = { start = 1.5, stop = 3.0, num = 4 }
-    "carriage.mass_kg" = { values = [1100, 1300, 1500] }    # or "1100,1300,1500"
+    "<section>.<key>" = { start = 1.5, stop = 3.0, num = 4 }
+    "<section>.<other_key>" = { values = [1100, 1300, 1500] }    # or "1100,1300,1500"
     [dist]                             # lhs / mc only
     "buffer.seal_friction_n" = { kind = "normal", mean = 300, std = 30 }   # or "normal:300:30"
     [[surface]]
-    response = "peak_ground_force_n"
+    response = "<metric>"              # default: the system's first study metric
     form = "nsf"                       # nsf | quadratic | cubic
-    keys = ["carriage.mass_kg", "drop.touchdown_velocity_m_s"]   # default: the varied keys
-    [metrics]                          # extra per-sample metrics "<mode>_<channel>" (all legs)
-    min = ["stability_margin"]         # also: max = [...], absmax = [...]
+    keys = ["<section>.<key>", "<section>.<other_key>"]   # default: the varied keys
+    [metrics]                          # extra per-sample metrics "<mode>_<channel>" over a
+    min = ["<channel>"]                # declared channel or family; also max, absmax
     [limits]                           # acceptable regions -> exceedance probabilities
     peak_accel_g = "< 4"
     [reference]                        # a reference value per metric (report column)
     peak_accel_g = 2.36
 
-Every key is checked against the case schema before anything runs (one-line error naming
-the argument and key, with a "did you mean").
+The per-sample metrics are the system's declared study metrics (``SystemSpec.study``), the
+relative energy-balance error and the requested channel extrema. Every key is checked
+against the case schema before anything runs (one-line error naming the argument and key,
+with a "did you mean").
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 import difflib
 import hashlib
 import json
 import math
+import os
+import types
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from flexland.case import parse_override, read_toml, resolve_case_path
 from flexland.errors import UserInputError
 from flexland.study import design as D
+from flexland.study.executors import load_sample_case
 from flexland.study.parse import (VARY_SYNTAX, SurfaceSpec, _read_study, parse_dist,
                                   parse_metric, parse_vary)
+from flexland.study.response_surface import FORMS
+from flexland.study.stats import parse_limit
+from flexland.study.store import WALL_TIME, metric_names, metric_units, study_columns
+from flexland.systems.registry import get_system, system_of
+
+MODEL_ENGINE = "exudyn"  # the engine studies run on (flexland.api.run_case's default)
+
 
 @dataclass(frozen=True)
 class StudySpec:
@@ -62,12 +77,26 @@ class StudySpec:
     reference: dict = field(default_factory=dict)
     source_dir: str = ""                 # relative paths in the case resolve from here
     seed_key: str | None = None          # the per-sample seed key (not an input to fit)
+    system: str = ""                     # the base case's system (its study metrics)
 
     def sample_overrides(self, i: int) -> dict:
         ov = dict(self.fixed)
         for k, v in self.design.overrides(i).items():
             ov[k] = int(round(v)) if k in self.int_keys else v
         return ov
+
+    def columns(self) -> tuple[dict, dict]:
+        """(leading, further) core metric columns, key -> unit (store.study_columns)."""
+        return study_columns(get_system(self.system))
+
+    def metric_names(self, records) -> list[str]:
+        return metric_names(records, *self.columns())
+
+    def metric_units(self, records) -> dict:
+        return metric_units(records, *self.columns())
+
+    def known_metrics(self) -> list[str]:
+        return known_metrics(self.columns(), self.channel_metrics)
 
     def fingerprint(self) -> str:
         """Identifies the study: base case content, model, fixed overrides and design."""
@@ -78,19 +107,17 @@ class StudySpec:
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-def known_metrics(channel_metrics=()) -> list[str]:
-    """Metric names a study can produce (core, requested channel extrema, automatic ones)."""
-    from flexland.study.executors import AUTO_CHANNEL_METRICS
-    from flexland.study.store import METRIC_UNITS
+def known_metrics(columns, channel_metrics=()) -> list[str]:
+    """Metric names a study can produce: the core ``columns`` ((leading, further) of
+    :func:`~flexland.study.store.study_columns`), the wall time and the requested channel
+    extrema ``<mode>_<channel>``."""
+    lead, further = columns
+    extra = [f"{m}_{c}" for m, c in channel_metrics]
+    return list(dict.fromkeys([*lead, *further, WALL_TIME, *extra]))
 
-    extra = [f"{m}_{c}" for m, c in tuple(channel_metrics) + AUTO_CHANNEL_METRICS]
-    return list(dict.fromkeys(list(METRIC_UNITS) + extra))
 
-
-def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str) -> None:
-    from flexland.study.response_surface import FORMS
-
-    names = known_metrics(channel_metrics)
+def check_surface(s: SurfaceSpec, keys, names, where: str) -> None:
+    """``names``: the metrics the study produces (:func:`known_metrics`)."""
     if s.response not in names:
         close = difflib.get_close_matches(s.response, names, n=1, cutoff=0.5)
         hint = f" (did you mean '{close[0]}'?)" if close else f"; expected one of {', '.join(names)}"
@@ -100,6 +127,18 @@ def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str) -> None:
     for k in s.keys:
         if k not in keys:
             raise UserInputError(f"{where}: key '{k}' is not varied")
+
+
+def check_channel_metrics(system, channel_metrics, where: str) -> None:
+    """Every requested ``(mode, channel)`` names a channel or family the system declares."""
+    declared = {n for c in system.channels for n in (c.name, *c.members())}
+    for mode, chan in channel_metrics:
+        if chan not in declared:
+            labels = ", ".join(dict.fromkeys(c.label() for c in system.channels))
+            close = difflib.get_close_matches(chan, sorted(declared), n=1, cutoff=0.6)
+            hint = f" (did you mean '{close[0]}'?)" if close else f"; expected one of {labels}"
+            raise UserInputError(f"{where} '{mode}:{chan}': system {system.name} declares no "
+                                 f"channel '{chan}'{hint}")
 
 
 # ----------------------------------------------------------------------------- key checks
@@ -128,9 +167,6 @@ def field_type(case, key: str, arg: str):
 
 def _declared_type(cls, name: str):
     """The field's declared type, ``Optional[X]`` unwrapped to X (None if not resolvable)."""
-    import types
-    import typing
-
     try:
         t = typing.get_type_hints(cls)[name]
     except Exception:  # unresolvable annotation: fall back to the value's type
@@ -143,8 +179,6 @@ def _declared_type(cls, name: str):
 
 def _check_endpoints(case_raw: dict, src: str, fixed: dict, key: str, lo: float, hi: float,
                      arg: str, is_int: bool) -> None:
-    from flexland.study.executors import load_sample_case
-
     for v in sorted({lo, hi}):
         if not math.isfinite(v):
             continue
@@ -193,21 +227,12 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
     The CLI's lists (``vary``, ``dists``, ``sets``, ``metrics``, ``limits``) add to those of
     the ``study`` file; ``lhs``/``mc``/``seed``/``model`` override it.
     """
-    from flexland.case import parse_override, read_toml, resolve_case_path
-    from flexland.study.executors import load_sample_case
-    from flexland.study.stats import parse_limit
-
     st = _read_study(study)
     case = case or st["case"]
     if not case:
         raise UserInputError("sweep: give a CASE file or a --study file with 'case = ...'")
     model = model or st["model"] or "rigid"
-    if model not in ("rigid", "flexible"):
-        raise UserInputError(f"--model {model!r}: expected one of rigid, flexible")
     if isinstance(case, dict):            # a case built in a Python script
-        import copy
-        import os
-
         case_raw, src = copy.deepcopy(case), os.getcwd()
         case_path = f"<{case_raw.get('name', 'case')}>"
     else:
@@ -216,6 +241,10 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
     fixed = dict(st["set"])
     fixed.update(parse_override(text) for text in sets)
     base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too
+    system = system_of(base_case)
+    if not system.supports(model, MODEL_ENGINE):
+        offered = system.engines.get(MODEL_ENGINE, ())
+        raise UserInputError(f"--model {model!r}: expected one of {', '.join(offered)}")
 
     vary_specs = {**st["vary"], **dict(parse_vary(text) for text in vary)}
     dist_specs = {**st["dist"], **dict(parse_dist(text) for text in dists)}
@@ -257,9 +286,12 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
                          k in int_keys)
 
     chan = tuple(dict.fromkeys(tuple(st["metrics"]) + tuple(parse_metric(m) for m in metrics)))
-    for s in st["surfaces"]:
-        check_surface(s, des.keys, chan, f"{study}: [[surface]]")
+    check_channel_metrics(system, chan, "--metric")
+    names = known_metrics(study_columns(system), chan)
+    surfaces = tuple(s if s.response else dataclasses.replace(s, response=system.study[0].key)
+                     for s in st["surfaces"])
+    for s in surfaces:
+        check_surface(s, des.keys, names, f"{study}: [[surface]]")
     lims = tuple(st["limits"]) + tuple(parse_limit(x) for x in limits)
-    return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
-                     tuple(st["surfaces"]), st["name"], chan, lims, st["reference"], src,
-                     seed_key)
+    return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys), surfaces,
+                     st["name"], chan, lims, st["reference"], src, seed_key, system.name)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from flexland.errors import UserInputError
 
@@ -72,15 +73,11 @@ def exceedance(limit: Limit, values, n_failed: int = 0) -> dict:
 def plot_distributions(columns: dict, limits, path, units: dict | None = None,
                        reference: dict | None = None) -> None:
     """One histogram per metric, with its limit (red) and an optional reference value."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     names = list(columns)
     ncol = min(3, len(names))
     nrow = math.ceil(len(names) / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
+    fig = Figure(figsize=(4.2 * ncol, 3.3 * nrow))
+    axes = fig.subplots(nrow, ncol, squeeze=False)
     by_metric = {}
     for lim in limits:
         by_metric.setdefault(lim.metric, []).append(lim)
@@ -102,4 +99,3 @@ def plot_distributions(columns: dict, limits, path, units: dict | None = None,
         ax.axis("off")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)

@@ -14,21 +14,27 @@
 from __future__ import annotations
 
 import csv
+import importlib.util
+import io
 import json
 import math
 import os
 import time
 from pathlib import Path
-from types import MappingProxyType
 
 import numpy as np
 
 from flexland.errors import UserInputError
+from flexland.study.executors import ENERGY_METRIC
 
-METRIC_UNITS = MappingProxyType({"peak_accel_g": "g", "peak_strut_force_n": "N",
-                                 "max_stroke_m": "m", "peak_ground_force_n": "N",
-                                 "energy_error": "1 (of impact energy)", "wall_time_s": "s"})
+try:
+    import fcntl  # POSIX: the exclusive lock on a study directory
+except ImportError:  # not POSIX: no lock
+    fcntl = None
+
 JOURNAL, STUDY, CSV_NAME, NC_NAME = "journal.jsonl", "study.json", "summary.csv", "results.nc"
+WALL_TIME = "wall_time_s"
+ENERGY_UNIT = "1 (of impact energy)"
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -40,10 +46,23 @@ def _atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def metric_names(records) -> list[str]:
-    """Core metrics first (fixed order), then any extra ones the system reports, sorted."""
-    extra = sorted({k for r in records for k in r.get("metrics", {})} - set(METRIC_UNITS))
-    return [k for k in METRIC_UNITS if k != "wall_time_s"] + extra + ["wall_time_s"]
+def study_columns(system) -> tuple[dict, dict]:
+    """The core metric columns of a study of ``system`` (a SystemSpec) as (leading,
+    further), each key -> unit. Leading: the study metrics that are headline figures
+    (headline order), then the relative energy-balance error; further: the system's other
+    study metrics (listed by name among the requested channel extrema)."""
+    study = {m.key: m.unit for m in system.study}
+    lead = {m.key: study[m.key] for m in system.headline if m.key in study}
+    lead[ENERGY_METRIC] = ENERGY_UNIT
+    return lead, {k: u for k, u in study.items() if k not in lead}
+
+
+def metric_names(records, lead, further=()) -> list[str]:
+    """summary.csv's metric columns: the ``lead`` columns (:func:`study_columns`), then the
+    ``further`` study metrics and any other metric the records hold (requested channel
+    extrema), sorted by name, then the wall time."""
+    rest = {k for r in records for k in r.get("metrics", {})} | set(further)
+    return [*lead, *sorted(rest - set(lead) - {WALL_TIME}), WALL_TIME]
 
 
 ARRAY_DEPS = "pip install 'xarray>=2024.1' 'h5netcdf>=1.3' 'h5py>=3.10'"
@@ -51,16 +70,17 @@ ARRAY_DEPS = "pip install 'xarray>=2024.1' 'h5netcdf>=1.3' 'h5py>=3.10'"
 
 def check_backend() -> None:
     """The labelled array file needs xarray + h5netcdf (+ h5py): fail before any sample runs."""
-    import importlib.util
-
     missing = [m for m in ("xarray", "h5netcdf", "h5py") if importlib.util.find_spec(m) is None]
     if missing:
         raise UserInputError(f"sweep needs {', '.join(missing)} for results.nc: {ARRAY_DEPS}")
 
 
-def metric_units(records) -> dict:
+def metric_units(records, lead, further=()) -> dict:
+    """Metric -> unit: the records' (channel extrema), the core columns', the wall time."""
     units = {m: u for r in records for m, u in r.get("units", {}).items()}
-    units.update(METRIC_UNITS)  # a fresh dict: the module table stays read-only
+    units.update(dict(further))
+    units.update(lead)
+    units[WALL_TIME] = "s"
     return units
 
 
@@ -97,9 +117,7 @@ class StudyStore:
         return self.load_journal(spec.design.n_samples)
 
     def _lock(self) -> None:
-        try:
-            import fcntl
-        except ImportError:  # not POSIX: no lock
+        if fcntl is None:
             return
         fh = open(self.dir / ".lock", "w")
         try:
@@ -165,24 +183,22 @@ class StudyStore:
     # -------------------------------------------------------------- final files
     def write_final(self, spec, records: dict[int, dict]) -> tuple[Path, Path]:
         n, keys = spec.design.n_samples, list(spec.design.keys)
-        metrics = metric_names(records.values())
+        metrics = spec.metric_names(records.values())
         table = np.full((n, len(metrics)), np.nan)
         status, reason = ["pending"] * n, [""] * n
         for i, rec in records.items():
             status[i], reason[i] = rec["status"], rec.get("reason", "")
             for j, m in enumerate(metrics):
-                v = rec["wall_time_s"] if m == "wall_time_s" else rec.get("metrics", {}).get(m)
+                v = rec[WALL_TIME] if m == WALL_TIME else rec.get("metrics", {}).get(m)
                 table[i, j] = np.nan if v is None else float(v)
         inputs = np.array([[float(spec.sample_overrides(i)[k]) for k in keys]
                            for i in range(n)]).reshape(n, len(keys))
-        units = metric_units(records.values())
+        units = spec.metric_units(records.values())
         csv_path = self._write_csv(keys, inputs, metrics, table, status, reason)
         nc_path = self._write_nc(spec, keys, inputs, metrics, table, status, reason, units)
         return csv_path, nc_path
 
     def _write_csv(self, keys, inputs, metrics, table, status, reason) -> Path:
-        import io
-
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(["sample", "status", *keys, *metrics, "reason"])
@@ -194,7 +210,7 @@ class StudyStore:
         return path
 
     def _write_nc(self, spec, keys, inputs, metrics, table, status, reason, units) -> Path:
-        import xarray as xr
+        import xarray as xr  # checked by check_backend(): a missing backend is a clear error
 
         n = len(status)
         ds = xr.Dataset(coords={"sample": np.arange(n), "key": np.array(keys, dtype=str)})
@@ -239,7 +255,7 @@ def _what_differs(old: dict, spec) -> str:
 
 def read_results(out_dir: str | Path):
     """The labelled array file of a study as an ``xarray.Dataset`` (loaded into memory)."""
-    import xarray as xr
+    import xarray as xr  # see check_backend
 
     with xr.open_dataset(Path(out_dir) / NC_NAME, engine="h5netcdf") as ds:
         return ds.load()

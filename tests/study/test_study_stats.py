@@ -3,10 +3,15 @@ import numpy as np
 import pytest
 
 from flexland.errors import UserInputError
-from flexland.results import Result
-from flexland.study.executors import channel_extrema
+from flexland.results import ChannelSpec, Result
+from flexland.study import build_spec
+from flexland.study.executors import channel_extrema, metrics_from_summary
 from flexland.study.spec import parse_metric
 from flexland.study.stats import exceedance, parse_limit, wilson
+from flexland.study.store import metric_names, metric_units, study_columns
+from flexland.systems.registry import get_system
+
+from study_helpers import CASE
 
 
 def test_parse_limit_and_exceedance():
@@ -28,19 +33,59 @@ def test_wilson_interval_known_values():
     assert lo == pytest.approx(0.2366, abs=1e-4) and hi == pytest.approx(0.7634, abs=1e-4)
 
 
-def test_channel_extrema_over_legs_and_auto_stability_margin():
+def test_channel_extrema_over_family_members():
     t = np.linspace(0, 1, 11)
+    leg = ChannelSpec("strut_force", "N", "buffer force of leg i", count=2)
     r = Result(t, {"strut_force_1": np.sin(3 * t), "strut_force_2": 2 * np.sin(3 * t),
                    "stability_margin": 2.4 + t * (t - 0.8), "strut_force_rate": 9 + t},
-               {"strut_force_1": "N", "stability_margin": "m"})
-    vals, units = channel_extrema(r, (("max", "strut_force"), ("min", "accel")))
+               {"strut_force_1": "N", "stability_margin": "m"},
+               specs={"strut_force_1": leg, "strut_force_2": leg,
+                      "stability_margin": ChannelSpec("stability_margin", "m", "D")})
+    vals, units = channel_extrema(r, (("max", "strut_force"), ("min", "accel"),
+                                      ("min", "stability_margin")))
     assert vals["max_strut_force"] == pytest.approx(2.0 * np.sin(3 * t).max())   # envelope, no _rate
     assert np.isnan(vals["min_accel"])                                            # asked, absent
-    assert vals["min_stability_margin"] == pytest.approx(2.4 - 0.16)              # automatic
+    assert vals["min_stability_margin"] == pytest.approx(2.4 - 0.16)              # requested
     assert units == {"max_strut_force": "N", "min_stability_margin": "m"}
+    assert channel_extrema(r, ()) == ({}, {})                                     # nothing automatic
     assert parse_metric("absmax:accel") == ("absmax", "accel")
     with pytest.raises(UserInputError):
         parse_metric("mean:accel")
+
+
+def test_study_metrics_and_columns_come_from_the_system_spec():
+    summary = {"peaks": {"strut_force_2": {"value": 1.0}},
+               "study_metrics": {"peak_accel_g": 2.5, "peak_strut_force_n": 1.2e5,
+                                 "max_stroke_m": 0.1, "peak_ground_force_n": 1.3e5,
+                                 "min_stability_margin": 2.4},
+               "energy": {"relative_error": 1e-3}, "wall_time_s": 7.0}
+    m = metrics_from_summary(summary)
+    assert m == {**summary["study_metrics"], "energy_error": 1e-3}
+    lead, further = study_columns(get_system("rlv_lander"))
+    assert list(lead) == ["peak_accel_g", "peak_strut_force_n", "max_stroke_m",
+                          "peak_ground_force_n", "energy_error"]
+    assert further == {"min_stability_margin": "m"} and lead["peak_accel_g"] == "g"
+    rig = study_columns(get_system("drop_rig"))
+    assert rig == ({"peak_accel_g": "g", "peak_strut_force_n": "N", "max_stroke_m": "m",
+                    "peak_ground_force_n": "N", "energy_error": "1 (of impact energy)"}, {})
+    recs = [{"metrics": {**m, "max_stroke": 1.0}, "units": {"max_stroke": "m"}}]
+    # further study metrics sort among the requested channel extrema (as before the spec)
+    assert metric_names(recs, lead, further) == [*lead, "max_stroke", "min_stability_margin",
+                                                 "wall_time_s"]
+    assert metric_names([], *rig) == [*rig[0], "wall_time_s"]
+    units = metric_units(recs, lead, further)
+    assert units["max_stroke"] == "m" and units["min_stability_margin"] == "m"
+
+
+def test_requested_channel_must_be_declared():
+    with pytest.raises(UserInputError) as exc:
+        build_spec(str(CASE), vary=["carriage.mass_kg=1200:1400:2"],
+                   metrics=["min:stability_margin"])
+    msg = str(exc.value)
+    assert "stability_margin" in msg and "system drop_rig declares no channel" in msg
+    assert "\n" not in msg
+    spec = build_spec(str(CASE), vary=["carriage.mass_kg=1200:1400:2"], metrics=["max:stroke"])
+    assert spec.known_metrics()[-2:] == ["wall_time_s", "max_stroke"]
 
 
 def test_journal_line_cut_by_a_kill_is_dropped_and_appends_stay_clean(tmp_path):
