@@ -24,7 +24,7 @@ from typing import Iterable, Iterator
 
 import numpy as np
 
-from flexland.api import run_case
+from flexland.analysis.runs import run_case
 from flexland.case import load_case
 from flexland.engine.base import ENGINES
 from flexland.errors import UserInputError
