@@ -6,8 +6,10 @@ import sys
 import numpy as np
 import pytest
 
-from flexland.api import impact_energy_j, load_case, simulate
 from pathlib import Path
+
+from flexland.api import impact_energy_j, load_case, simulate, system_of
+from tests.regression.case_figures import EXPECTED, compare, script_figures
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -16,13 +18,15 @@ TOML_CASES = sorted(p.name for p in (REPO / "cases").glob("*.toml"))
 
 @pytest.mark.parametrize("name", TOML_CASES)
 def test_case_smoke_runs(name):
+    """Every case file loads and its rigid model runs briefly: every channel the system
+    declares for it is written and finite, the impact energy is positive."""
     case = load_case(REPO / "cases" / name, {"simulation.end_time_s": 0.02})
-    res = simulate(case, model="rigid")
+    spec = system_of(case)
+    model = spec.models[0]
+    res = simulate(case, model=model)
     assert res.time_s[-1] == pytest.approx(0.02, abs=2e-4)
-    for ch in ("accel", "strut_force", "stroke", "ground_force"):
+    for ch in spec.expected_channels(model, case):
         assert np.all(np.isfinite(res[ch])), ch
-    # the buffer is being compressed and the footpad loaded right after touchdown
-    assert res["stroke"][-1] > 0 and res["ground_force"].max() > 0
     assert impact_energy_j(case) > 0
 
 
@@ -38,3 +42,6 @@ def test_table2_script_smoke(tmp_path):
     assert set(doc["predictions"]) == {str(REPO / "cases/rlv_1_2_1.toml"),
                                        str(REPO / "cases/rlv_2_2.toml")}
     assert "Fitted parameters" in (tmp_path / "report.md").read_text()
+    # examples as regression tests: the script's figures equal the stored ones
+    stored = json.loads((EXPECTED / "rlv_table2.json").read_text())
+    assert compare(stored, script_figures("rlv_table2.py", tmp_path)) == []

@@ -1,11 +1,14 @@
-"""Examples as regression tests: every ``cases/*.toml`` stores the headline figures its
-runs produce (``cases/expected/<case>.json``, written by this module with the code and
+"""Examples as regression tests: every ``cases/*.toml`` and case script stores the headline
+figures its runs produce (``cases/expected/<case>.json``, written by this module with the code and
 exudyn versions and the date), and ``tests/regression/test_case_figures.py`` reruns each and
 compares within the stored relative tolerance.
 
 Runs per case: every model the system offers on exudyn. The rigid model runs the case as
 written (full length); the flexible model runs the system's smoke overrides with the part
 meshes 2x coarser (``tests.conftest.coarse_part_overrides``) so CI reduces them in seconds.
+
+Case scripts (``SCRIPTS``) store the figures of their smoke run's output folder; the tests
+that already run them (``tests/integration/test_all_cases.py``, ``tests/study``) compare.
 
 A deliberate physics change updates the stored figures in the same commit, with the reason::
 
@@ -76,6 +79,62 @@ def compute(path: Path) -> dict:
             "runs": runs}
 
 
+# --- case scripts: the figures their own output folder holds --------------------------------
+def _table2_figures(out: Path) -> dict:
+    doc = json.loads((out / "calibration.json").read_text())
+    cal, figs = doc["calibration"], {}
+    for kind in ("nominal_relative_error", "fitted_relative_error"):
+        figs.update({f"calibration.{kind}.{k}": v for k, v in cal[kind].items()})
+    for src, pred in doc["predictions"].items():
+        figs.update({f"{Path(src).stem}.predicted_relative_error.{k}": v
+                     for k, v in pred["predicted_relative_error"].items()})
+    return figs
+
+
+def _friction_surface_figures(out: Path) -> dict:
+    import csv
+
+    fits = {f["form"]: f for f in json.loads((out / "surfaces.json").read_text())}
+    figs = {f"{form}.r2": fit["r2"] for form, fit in sorted(fits.items())}
+    with open(out / "summary.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    accel = [float(r["peak_accel_g"]) for r in rows]
+    figs.update({"peak_accel_g.min": min(accel), "peak_accel_g.max": max(accel),
+                 "peak_accel_g.sum": sum(accel)})
+    return figs
+
+
+# script -> (arguments after the script path, figures from its --out folder, tolerance)
+SCRIPTS = {
+    "rlv_table2.py": (["--smoke"], _table2_figures, 1e-9),
+    "studies/drop_rig_friction_surface.py": (["--num", "4", "--workers", "2"],
+                                             _friction_surface_figures, 1e-9),
+}
+
+
+def script_key(script: str) -> str:
+    return Path(script).stem
+
+
+def run_script(script: str, out: Path) -> dict:
+    """Run a case script as a user would (its own smoke arguments) and collect its figures."""
+    import subprocess
+
+    args, figures, tol = SCRIPTS[script]
+    r = subprocess.run([sys.executable, str(CASES / script), *args, "--out", str(out)],
+                       capture_output=True, text=True, timeout=900, cwd=out if out.is_dir() else None)
+    if r.returncode != 0:
+        raise RuntimeError(f"{script} failed: {r.stderr[-2000:]}")
+    return script_figures(script, out)
+
+
+def script_figures(script: str, out: Path) -> dict:
+    _, figures, tol = SCRIPTS[script]
+    return {"case": script, "flexland_version": FLEXLAND_VERSION,
+            "date": _dt.date.today().isoformat(),
+            "runs": [{"model": "script", "rel_tolerance": tol, "figures": figures(out)}]}
+
+
 def compare(stored: dict, fresh: dict) -> list[str]:
     """Differences beyond the stored tolerance, one line each."""
     problems = []
@@ -99,14 +158,21 @@ def main(argv=None) -> int:
     ap.add_argument("--update", action="store_true", help="rewrite cases/expected/*.json")
     ap.add_argument("--check", action="store_true", help="compare fresh runs with the stored figures")
     ap.add_argument("--reason", default="", help="why the figures changed (stored with them)")
-    ap.add_argument("cases", nargs="*", help="case file names (default: all cases/*.toml)")
+    ap.add_argument("cases", nargs="*", help="case file names or case scripts (default: all "
+                    "cases/*.toml and the scripts in SCRIPTS)")
     args = ap.parse_args(argv)
-    paths = [CASES / c for c in args.cases] if args.cases else case_files()
+    names = args.cases or [p.name for p in case_files()] + list(SCRIPTS)
     EXPECTED.mkdir(exist_ok=True)
     bad = []
-    for path in paths:
-        fresh = compute(path)
-        target = EXPECTED / f"{path.stem}.json"
+    for name in names:
+        if name in SCRIPTS:
+            with tempfile.TemporaryDirectory() as tmp:
+                fresh = run_script(name, Path(tmp))
+            target = EXPECTED / f"{script_key(name)}.json"
+        else:
+            path = CASES / name
+            fresh = compute(path)
+            target = EXPECTED / f"{path.stem}.json"
         if args.update:
             if args.reason:
                 fresh["reason"] = args.reason

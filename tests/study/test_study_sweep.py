@@ -150,6 +150,11 @@ def test_python_study_script_with_a_case_built_in_code(tmp_path):
     # more seal friction and a stiffer gas column both raise the peak acceleration
     a = ds["peak_accel_g"].values.reshape(4, 4)
     assert np.all(np.diff(a, axis=0) > 0) and np.all(np.diff(a, axis=1) > 0)
+    # examples as regression tests: the script's figures equal the stored ones
+    from tests.regression.case_figures import EXPECTED, compare, script_figures
+
+    stored = json.loads((EXPECTED / "drop_rig_friction_surface.json").read_text())
+    assert compare(stored, script_figures("studies/drop_rig_friction_surface.py", tmp_path)) == []
 
 
 def test_optional_integer_field_is_typed_from_its_declaration():
