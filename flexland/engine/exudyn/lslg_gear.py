@@ -98,7 +98,7 @@ def build_three_mass(case: lg.LslgCase, gm: lg.GearModel) -> runner.BuiltModel:
     mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=[n_gen], massMatrix=mc, forceVector=forces,
                                        visualization=ei.VObjectGenericODE2(show=False)))
     n_w = mbs.AddNode(ei.Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0], initialVelocities=[-gm.v0]))
-    mbs.AddObject(ei.ObjectMass1D(nodeNumber=n_w, physicsMass=gm.m_gear, visualization=ei.VMass1D(show=False)))
+    mbs.AddObject(ei.ObjectMass1D(nodeNumber=n_w, mass=gm.m_gear, visualization=ei.VMass1D(show=False)))
     m_w = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_w, coordinate=0))
     mbs.AddLoad(ei.LoadCoordinate(markerNumber=m_w, load=-gm.m_gear * gm.g))
     # lever kinematics x3 = x1 + r s (exudyn's equation: scaling0 q_m0 - scaling1 q_m1 = offset)
@@ -134,7 +134,7 @@ def add_airframe(mbs, gm: lg.GearModel):
     """Airframe rigid body at the hinge on a vertical prismatic guide; gravity minus lift."""
     n = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6, initialVelocities=[0, 0, -gm.v0, 0, 0, 0]))
     J = gm.M * 1.0  # nominal (rotations are locked)
-    body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=n, physicsMass=gm.M, physicsInertia=[J, J, J, 0, 0, 0],
+    body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=n, mass=gm.M, inertia=[J, J, J, 0, 0, 0],
                                             visualization=ei.VObjectRigidBody(show=False)))
     ground = mbs.AddObject(ei.ObjectGround(visualization=ei.VObjectGround(show=False)))
     m_g0 = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
@@ -146,9 +146,13 @@ def add_airframe(mbs, gm: lg.GearModel):
 
 
 def add_esa_and_tyre(mbs, gm: lg.GearModel, case, af: dict, esa_marker: int, wheel_marker: int,
-                     wheel_x_m: float, wheel_z_m: float, keep: list) -> None:
+                     wheel_x_m: float, wheel_z_m: float, keep: list, esa_point=None) -> None:
+    """ESA line from the airframe's upper platen (ESA_LINE_M above the lower platen point
+    ``esa_point``, global at touchdown) to ``esa_marker``; tyre line from the runway anchor
+    TYRE_LINE_M below the axle to ``wheel_marker``."""
     path = case.simulation.force_path
-    m_up = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=af["body"], localPosition=[gm.Y1, 0.0, ESA_LINE_M]))
+    p = np.array([gm.Y1, 0.0, 0.0]) if esa_point is None else np.asarray(esa_point, float)
+    m_up = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=af["body"], localPosition=[p[0], 0.0, p[2] + ESA_LINE_M]))
     esa_uf = esa_line_uf(gm, path, mbs)
     mbs.AddObject(ei.ObjectConnectorSpringDamper(markerNumbers=[m_up, esa_marker], referenceLength=ESA_LINE_M,
                                                  springForceUserFunction=esa_uf,
@@ -225,9 +229,9 @@ def build_rigid(case: lg.LslgCase, gm: lg.GearModel) -> runner.BuiltModel:
     inertia = lever_inertia(gm)
     L = gm.Y1 + gm.Y2
     n_l = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6, initialVelocities=[0, 0, -gm.v0, 0, 0, 0]))
-    lever = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=n_l, physicsMass=inertia.mass,
-                                             physicsInertia=list(inertia.GetInertia6D()),
-                                             physicsCenterOfMass=list(inertia.com),
+    lever = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=n_l, mass=inertia.mass,
+                                             inertia=list(inertia.GetInertia6D()),
+                                             centerOfMass=list(inertia.com),
                                              visualization=ei.VObjectRigidBody(show=False)))
     m_lev = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=n_l))
     mbs.AddObject(ei.GenericJoint(markerNumbers=[af["hinge_marker"], m_lev], constrainedAxes=[1, 1, 1, 1, 0, 1],
