@@ -106,8 +106,11 @@ def build_flexible(case: lg.LslgCase, gm: lg.GearModel, base=None) -> runner.Bui
     h = add_flexible_body(mbs, prep, position_m=[0.0, 0.0, 0.0], rotation_matrix=A, velocity_m_s=[0.0, 0.0, -gm.v0],
                           gravity_m_s2=[0.0, 0.0, -gm.g], rotation_parameters="euler_parameters", name="leg")
     m_frame = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=h.rigid_node))
-    mbs.AddObject(ei.GenericJoint(markerNumbers=[af["hinge_marker"], m_frame], constrainedAxes=[1, 1, 1, 1, 0, 1],
-                                  rotationMarker1=A.T.tolist(), visualization=ei.VGenericJoint(show=False)))
+    # the joint frame: the part frame at touchdown, carried by the airframe marker (free about
+    # part y = global -y, i.e. the lever's pitch)
+    m_hinge = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=af["body"], localHT=exu.HT(rotation=A, translation=[0.0] * 3)))
+    mbs.AddObject(ei.GenericJoint(markerNumbers=[m_hinge, m_frame], constrainedAxes=[1, 1, 1, 1, 0, 1],
+                                  visualization=ei.VGenericJoint(show=False)))
     p_esa = A @ rb_point(rb, "esa")
     p_wheel = A @ rb_point(rb, "end_b")
     add_esa_and_tyre(mbs, gm, case, af, h.position_marker("esa"), h.position_marker("end_b"), p_wheel[0],
