@@ -202,8 +202,6 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
     if not case:
         raise UserInputError("sweep: give a CASE file or a --study file with 'case = ...'")
     model = model or st["model"] or "rigid"
-    if model not in ("rigid", "flexible"):
-        raise UserInputError(f"--model {model!r}: expected one of rigid, flexible")
     if isinstance(case, dict):            # a case built in a Python script
         import copy
         import os
@@ -216,6 +214,11 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
     fixed = dict(st["set"])
     fixed.update(parse_override(text) for text in sets)
     base_case = load_sample_case(case_raw, src, fixed)   # checks the fixed overrides too
+    from flexland.systems.registry import system_of
+
+    offered = system_of(base_case).engines.get("exudyn", ())  # the system's own models
+    if model not in offered:
+        raise UserInputError(f"--model {model!r}: expected one of {', '.join(offered)}")
 
     vary_specs = {**st["vary"], **dict(parse_vary(text) for text in vary)}
     dist_specs = {**st["dist"], **dict(parse_dist(text) for text in dists)}
