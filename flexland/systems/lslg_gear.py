@@ -449,6 +449,11 @@ def three_mass_channels(gm: GearModel, t, x1, v1, s, sd, dissipated=None, runway
     }
 
 
+def free_fall_velocity_m_s(release_height_m, g: float = 9.81):
+    """Drop-test sink velocity from the release height, v = sqrt(2 g h) (§4.2, Table 5)."""
+    return np.sqrt(2.0 * g * np.asarray(release_height_m, dtype=float))
+
+
 def initial_energy_j(case: LslgCase) -> float:
     """Kinetic energy at touchdown (all masses at the sink velocity): the energy-error scale."""
     lv = case.lever

@@ -190,3 +190,31 @@ def test_bad_input_is_one_line_naming_the_key(repo_case, key, value, words):
         lg.gear_model(repo_case(ov))
     msg = str(err.value)
     assert "\n" not in msg and (words or key) in msg and "expected" in msg
+
+
+def test_drop_test_case_reproduces_lgdt_setup(repo):
+    """§4.2: drop body = W/2 including the gear (Table 4), no lift, velocities from the
+    free-fall release heights (Table 5)."""
+    heights = np.array([13, 51, 115, 204, 319, 459]) * 1e-3
+    np.testing.assert_allclose(lg.free_fall_velocity_m_s(heights), [0.5, 1.0, 1.5, 2.0, 2.5, 3.0], rtol=0.015)
+    rig = load_case(repo / "cases/lslg_drop_test.toml", {"simulation.end_time_s": 0.35})
+    gm = lg.gear_model(rig)
+    assert gm.total_mass_kg == pytest.approx(7350.0 / 2) and gm.lift_n == 0.0
+    for w_t, drop_t in zip((5.00, 5.50, 6.00, 6.50, 7.35), (2.50, 2.75, 3.00, 3.25, 3.68)):  # Table 4
+        c = load_case(repo / "cases/lslg_drop_test.toml", {"landing.landing_weight_kg": w_t * 1e3})
+        assert lg.gear_model(c).total_mass_kg / 1e3 == pytest.approx(drop_t, abs=0.005)
+    # without lift the full drop weight rests on the gear: higher peak than the landing model
+    landing = solve_three_mass(load_case(repo / CASE, {"simulation.end_time_s": 0.35}))
+    drop = solve_three_mass(rig)
+    assert peak(drop)[0] > peak(landing)[0]
+    assert drop["ground_force"][-1] > 0 or drop["tyre_deflection"][-1] < 0
+
+
+@pytest.mark.parametrize("name, model, value", [("lslg_simulink", "three_mass", 116.12e3),
+                                                ("lslg_drop_test", "three_mass", 143.02e3),
+                                                ("lslg_multibody", "rigid", 115.97e3)])
+def test_case_headline_regression(repo, name, model, value):
+    """Each lslg case's headline peak ground force (stored from the run that made the
+    committed results), rerun: examples as tests."""
+    res = simulate(load_case(repo / f"cases/{name}.toml", {"simulation.end_time_s": 0.35}), model=model)
+    assert peak(res)[0] == pytest.approx(value, rel=2e-3)
