@@ -202,7 +202,7 @@ def test_drop_test_case_reproduces_lgdt_setup(repo):
     assert gm.total_mass_kg == pytest.approx(7350.0 / 2) and gm.lift_n == 0.0
     for w_t, drop_t in zip((5.00, 5.50, 6.00, 6.50, 7.35), (2.50, 2.75, 3.00, 3.25, 3.68)):  # Table 4
         c = load_case(repo / "cases/lslg_drop_test.toml", {"landing.landing_weight_kg": w_t * 1e3})
-        assert lg.gear_model(c).total_mass_kg / 1e3 == pytest.approx(drop_t, abs=0.005)
+        assert lg.gear_model(c).total_mass_kg / 1e3 == pytest.approx(drop_t, abs=0.0051)  # Table 4 rounds 3.675
     # without lift the full drop weight rests on the gear: higher peak than the landing model
     landing = solve_three_mass(load_case(repo / CASE, {"simulation.end_time_s": 0.35}))
     drop = solve_three_mass(rig)
