@@ -121,3 +121,72 @@ def tangent_stiffness_n_m(s, p: ESAParams):
     """dF/ds of the elastic force (the slope the paper reads off Fig. 11a)."""
     s = np.asarray(s, dtype=float)
     return p.stiffness_n_m + 2.0 * p.stiffening_n_m2 * np.maximum(s - p.knee_m, 0.0)
+
+
+# --- hysteresis (seed 004 §5.1.1 future work: "Bouc-Wen ... and Maxwell models") ------------
+@dataclass(frozen=True)
+class MaxwellParams:
+    """A Maxwell branch (spring k_m in series with a damper c_m) in parallel with the ESA: the
+    catalog's ``elastomer_hysteresis`` extension. Internal state u = damper elongation;
+    branch force k_m (s - u) = c_m du/dt."""
+
+    stiffness_n_m: float
+    damping_n_s_m: float
+
+    @property
+    def relaxation_time_s(self) -> float:
+        return self.damping_n_s_m / self.stiffness_n_m
+
+
+def maxwell_force_n(s, u, p: MaxwellParams, xp=np):
+    return p.stiffness_n_m * (s - u)
+
+
+def maxwell_internal_rate(s, u, p: MaxwellParams):
+    """du/dt = k_m (s - u) / c_m."""
+    return p.stiffness_n_m * (s - u) / p.damping_n_s_m
+
+
+def maxwell_energy_j(s, u, p: MaxwellParams):
+    d = np.asarray(s, dtype=float) - np.asarray(u, dtype=float)
+    return 0.5 * p.stiffness_n_m * d * d
+
+
+def maxwell_dissipated_power_w(s, u, p: MaxwellParams):
+    f = maxwell_force_n(np.asarray(s, float), np.asarray(u, float), p)
+    return f * f / p.damping_n_s_m
+
+
+@dataclass(frozen=True)
+class BoucWenParams:
+    """Bouc-Wen hysteretic ESA, F = alpha k s + (1 - alpha) k z + c s', with the hysteretic
+    displacement z: dz/dt = s' (1 - (beta sign(s' z) + gamma) |z / z_y|^n) (A = 1, so z
+    saturates at z_y when beta + gamma = 1). Rate-independent: a different physics from the
+    Maxwell branch, used as an independent truth model of elastomer hysteresis."""
+
+    stiffness_n_m: float  # k (the linear ESA stiffness)
+    damping_n_s_m: float  # c
+    alpha: float = 0.6  # post-yield / elastic stiffness ratio
+    yield_displacement_m: float = 0.02
+    beta: float = 0.5
+    gamma: float = 0.5
+    n: float = 1.5
+
+
+def bouc_wen_rate(sd, z, p: BoucWenParams):
+    r = np.abs(z / p.yield_displacement_m) ** p.n
+    return sd * (1.0 - (p.beta * np.sign(sd * z) + p.gamma) * r)
+
+
+def bouc_wen_force_n(s, sd, z, p: BoucWenParams):
+    return p.alpha * p.stiffness_n_m * s + (1.0 - p.alpha) * p.stiffness_n_m * z + p.damping_n_s_m * sd
+
+
+def bouc_wen_stored_energy_j(s, z, p: BoucWenParams):
+    """Elastic energy of both springs (the hysteretic one stores (1 - alpha) k z^2 / 2)."""
+    return 0.5 * p.stiffness_n_m * (p.alpha * np.asarray(s) ** 2 + (1.0 - p.alpha) * np.asarray(z) ** 2)
+
+
+def bouc_wen_dissipated_power_w(sd, z, zd, p: BoucWenParams):
+    """(1 - alpha) k z (s' - z') + c s'^2 (>= 0 for beta >= |gamma|)."""
+    return (1.0 - p.alpha) * p.stiffness_n_m * z * (sd - zd) + p.damping_n_s_m * sd * sd

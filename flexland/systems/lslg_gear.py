@@ -107,6 +107,9 @@ class ESA:
     damping_n_s_m: float | None = quantity(None, ge=0, doc="c1 when damping_reading = 'explicit'")
     stiffening_knee_m: float = quantity(0.040, gt=0, doc="onset of the measured stiffening (Fig. 11a)")
     stiffening_n_m2: float = quantity(0.0, ge=0, doc="K_q of K_q max(s - knee, 0)^2; 0 = linear (paper)")
+    hysteresis_fraction: float = quantity(0.0, ge=0, lt=1, doc="hysteresis (standard linear solid): fraction "
+                                          "phi of k1 in a Maxwell branch; 0 = off (paper)")
+    hysteresis_relaxation_time_s: float = quantity(0.05, gt=0, lt=100, doc="hysteresis: branch relaxation time tau")
 
     def validate(self) -> str | None:
         if self.damping_reading == "explicit" and self.damping_n_s_m is None:
@@ -129,7 +132,17 @@ class ESA:
         return ESA_DAMPING_READINGS[self.damping_reading]
 
     def params(self) -> elastomer.ESAParams:
-        return elastomer.ESAParams(self.stiffness(), self.damping(), self.stiffening_knee_m, self.stiffening_n_m2)
+        """The ESA's equilibrium spring: k1 (1 - phi) with the hysteresis branch, k1 without."""
+        k = self.stiffness() * (1.0 - self.hysteresis_fraction)
+        return elastomer.ESAParams(k, self.damping(), self.stiffening_knee_m, self.stiffening_n_m2)
+
+    def maxwell(self) -> elastomer.MaxwellParams | None:
+        """Standard linear solid: a Maxwell branch k_m = phi k1, c_m = tau k_m in parallel, so
+        the instantaneous stiffness stays k1 and a fraction phi relaxes with time constant tau."""
+        if self.hysteresis_fraction <= 0:
+            return None
+        k_m = self.hysteresis_fraction * self.stiffness()
+        return elastomer.MaxwellParams(k_m, k_m * self.hysteresis_relaxation_time_s)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -290,6 +303,7 @@ class GearModel:
     profile: runway.RunwayProfile
     section: TubeSection | None
     platen_length_m: float
+    maxwell: elastomer.MaxwellParams | None = None
 
     @property
     def r(self) -> float:
@@ -345,7 +359,7 @@ def gear_model(case: LslgCase) -> GearModel:
                      lift_n=ld.lift_coefficient * M * ld.gravity_m_s2, v0=ld.sink_velocity_m_s,
                      landing_weight_kg=ld.landing_weight_kg, esa=case.esa.params(),
                      tyre=case.tyre.params(), profile=prof, section=sec,
-                     platen_length_m=case.leg.platen_length_m)
+                     platen_length_m=case.leg.platen_length_m, maxwell=case.esa.maxwell())
 
 
 def static_equilibrium(gm: GearModel) -> dict:
@@ -371,24 +385,32 @@ def three_mass_forces(gm: GearModel, t, x1, v1, s, sd, xp=np):
 
 
 def three_mass_rhs(gm: GearModel):
-    """f(t, y) for y = [x1, s, v1, s', D, W]: D = dissipated energy (ESA + tyre), W = work
-    of the runway on the tyre."""
+    """f(t, y) for y = [x1, s, v1, s', D, W, u]: D = dissipated energy (ESA + tyre + Maxwell
+    branch), W = work of the runway on the tyre, u = the Maxwell damper's elongation (stays 0
+    without the branch)."""
     Minv = np.linalg.inv(gm.mass_matrix())
     qg = gm.gravity_forces()
     r = gm.r
+    mx = gm.maxwell
 
     def f(t, y):
         x1, s, v1, sd = y[:4]
+        u = y[6]
         fe, ft, d, dd = three_mass_forces(gm, t, x1, v1, s, sd)
-        a1, ss = Minv @ (qg + np.array([ft, -fe + r * ft]))
+        fm = elastomer.maxwell_force_n(s, u, mx) if mx is not None else 0.0
+        a1, ss = Minv @ (qg + np.array([ft, -fe - fm + r * ft]))
         p_diss = elastomer.esa_dissipated_power_w(sd, gm.esa) + tyre.tyre_dissipated_power_w(d, dd, gm.tyre)
-        return [v1, sd, a1, ss, float(p_diss), float(ft * gm.profile.rate(t))]
+        ud = 0.0
+        if mx is not None:
+            p_diss = p_diss + elastomer.maxwell_dissipated_power_w(s, u, mx)
+            ud = elastomer.maxwell_internal_rate(s, u, mx)
+        return [v1, sd, a1, ss, float(p_diss), float(ft * gm.profile.rate(t)), float(ud)]
 
     return f
 
 
 def initial_state(gm: GearModel) -> np.ndarray:
-    return np.array([0.0, 0.0, -gm.v0, 0.0, 0.0, 0.0])
+    return np.array([0.0, 0.0, -gm.v0, 0.0, 0.0, 0.0, 0.0])
 
 
 def _cumtrapz(t, p):
@@ -416,11 +438,24 @@ def rigid_section_moment_nm(gm: GearModel, f_tyre, a1, s_dd, rotation_acc=None):
     return mom
 
 
-def three_mass_channels(gm: GearModel, t, x1, v1, s, sd, dissipated=None, runway_work=None) -> dict:
+def three_mass_channels(gm: GearModel, t, x1, v1, s, sd, dissipated=None, runway_work=None, u=None,
+                        esa_extra_force=None, esa_extra_energy=None, esa_extra_power=None) -> dict:
     """All channels of the three-mass model from sampled states; accelerations, forces and the
-    hinge force from the equations of motion at each sample."""
+    hinge force from the equations of motion at each sample. ``u``: the Maxwell branch state;
+    ``esa_extra_*``: an ESA force/stored energy/dissipated power beyond the case's laws (a
+    truth model's hysteresis), added to the ESA."""
     t = np.asarray(t, float)
     fe, ft, d, dd = three_mass_forces(gm, t, x1, v1, s, sd)
+    extra_e, extra_p = 0.0 * t, 0.0 * t
+    if gm.maxwell is not None:
+        u = np.zeros_like(t) if u is None else u
+        fe = fe + elastomer.maxwell_force_n(s, u, gm.maxwell)
+        extra_e = extra_e + elastomer.maxwell_energy_j(s, u, gm.maxwell)
+        extra_p = extra_p + elastomer.maxwell_dissipated_power_w(s, u, gm.maxwell)
+    if esa_extra_force is not None:
+        fe = fe + esa_extra_force
+        extra_e = extra_e + esa_extra_energy
+        extra_p = extra_p + esa_extra_power
     Minv = np.linalg.inv(gm.mass_matrix())
     qg = gm.gravity_forces()
     q = np.vstack([qg[0] + ft, qg[1] - fe + gm.r * ft])
@@ -430,10 +465,10 @@ def three_mass_channels(gm: GearModel, t, x1, v1, s, sd, dissipated=None, runway
     kinetic = (0.5 * gm.M * v1**2 + 0.5 * gm.m_leg * vc**2 + 0.5 * gm.m_gear * v3**2
                + 0.5 * gm.J_leg * (sd / gm.Y1) ** 2)
     potential = ((gm.M * gm.g - gm.lift_n) * x1 + gm.m_leg * gm.g * xc + gm.m_gear * gm.g * x3
-                 + elastomer.esa_elastic_energy_j(s, gm.esa) + tyre.tyre_elastic_energy_j(d, gm.tyre))
+                 + elastomer.esa_elastic_energy_j(s, gm.esa) + tyre.tyre_elastic_energy_j(d, gm.tyre) + extra_e)
     if dissipated is None:
         dissipated = _cumtrapz(t, elastomer.esa_dissipated_power_w(sd, gm.esa)
-                               + tyre.tyre_dissipated_power_w(d, dd, gm.tyre))
+                               + tyre.tyre_dissipated_power_w(d, dd, gm.tyre) + extra_p)
     if runway_work is None:
         runway_work = _cumtrapz(t, ft * gm.profile.rate(t))
     total = kinetic + potential + dissipated - runway_work
@@ -514,7 +549,7 @@ SYSTEM = SystemSpec(
     description="seed 004: lever-spring main gear of a 7.5 t UAV with an elastomer shock absorber",
     case_class=LslgCase,
     models=("three_mass", "rigid", "flexible"),
-    engines={"exudyn": ("three_mass", "rigid", "flexible"), "scipy": ("three_mass",)},
+    engines={"exudyn": ("three_mass", "rigid", "flexible"), "scipy": ("three_mass", "bouc_wen_esa")},
     channels=CHANNELS,
     headline=HEADLINE,
     limits={"max_stroke_m": "max_stroke_m", "peak_leg_stress_pa": "peak_leg_stress_pa"},
@@ -532,15 +567,19 @@ SYSTEM = SystemSpec(
     causes={
         "ground_compliance": CauseModel(
             (Param("tyre.stiffness_n_m", 2e5, 2e6, log=True, unit="N/m"),
-             Param("tyre.damping_n_s_m", 500.0, 5e4, log=True, unit="N s/m")), _ground_overrides),
+             Param("tyre.damping_n_s_m", 500.0, 5e4, log=True, unit="N s/m")), _ground_overrides,
+            model="three_mass"),
         "structural_flexibility": CauseModel(model="flexible"),
+        "elastomer_hysteresis": CauseModel(
+            (Param("esa.hysteresis_fraction", 0.01, 0.8),
+             Param("esa.hysteresis_relaxation_time_s", 1e-3, 1.0, log=True, unit="s")),
+            direct_overrides, model="three_mass"),
     },
     cause_notes={
         "gas_polytropic_exponent": "no gas spring: the absorber is an elastomer block",
         "orifice_damping": "no orifice: the ESA damping is the elastomer's own",
         "seal_friction": "no sliding seal in the elastomer absorber",
         "footpad_friction": "vertical landing without sliding (no footpad)",
-        "elastomer_hysteresis": "not yet modelled",
     },
     mode_count_key="leg.n_modes",
 )

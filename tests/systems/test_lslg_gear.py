@@ -106,7 +106,7 @@ def test_static_equilibrium_under_gravity_and_lift(repo_case):
     st = lg.static_equilibrium(gm)
     # lift 2/3 of the airframe weight: the tyre carries a third of it plus the gear masses
     assert st["tyre_force_n"] == pytest.approx((3575 / 3 + 43 + 66) * 9.81)
-    y = [st["airframe_displacement_m"], st["stroke_m"], 0.0, 0.0, 0.0, 0.0]
+    y = [st["airframe_displacement_m"], st["stroke_m"], 0.0, 0.0, 0.0, 0.0, 0.0]
     assert np.allclose(lg.three_mass_rhs(gm)(0.0, y)[:4], 0.0, atol=1e-9)
     # released at zero deflection with the damping pair of fastest decay (slowest pole -6.7/s),
     # every model settles there

@@ -41,6 +41,8 @@ DIVERGENCE_HINT = ("likely cause: a stiffness or step size out of range (ESA sti
                    "too high for simulation.step_s) or an ESA compressed beyond its 1 m line")
 ESA_LINE_M = 1.0  # distance of the upper-platen anchor above the lower platen (line length)
 TYRE_LINE_M = 10.0  # distance of the runway anchor below the wheel axle
+# the Maxwell branch's internal node: m / c_m < 1e-6 s << step, so its inertia is negligible
+MAXWELL_NODE_MASS_KG = 1e-3
 OV = exu.OutputVariableType
 
 
@@ -117,6 +119,16 @@ def build_three_mass(case: lg.LslgCase, gm: lg.GearModel) -> runner.BuiltModel:
                                             visualization=ei.VCoordinateSpringDamper(show=False)))
     mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[m_gnd, m_w], springForceUserFunction=tyre_uf,
                                             visualization=ei.VCoordinateSpringDamper(show=False)))
+    s_u = None
+    if gm.maxwell is not None:  # Maxwell branch: spring s -> u, damper u -> ground
+        n_u = mbs.AddNode(ei.Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0], initialVelocities=[0.0]))
+        mbs.AddObject(ei.ObjectMass1D(nodeNumber=n_u, mass=MAXWELL_NODE_MASS_KG, visualization=ei.VMass1D(show=False)))
+        m_u = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_u, coordinate=0))
+        mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[m_u, m_s], stiffness=gm.maxwell.stiffness_n_m,
+                                                visualization=ei.VCoordinateSpringDamper(show=False)))
+        mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[m_gnd, m_u], damping=gm.maxwell.damping_n_s_m,
+                                                visualization=ei.VCoordinateSpringDamper(show=False)))
+        s_u = _sensor_node(mbs, n_u, OV.Coordinates)
     s_q = _sensor_node(mbs, n_gen, OV.Coordinates)
     s_qt = _sensor_node(mbs, n_gen, OV.Coordinates_t)
 
@@ -124,7 +136,8 @@ def build_three_mass(case: lg.LslgCase, gm: lg.GearModel) -> runner.BuiltModel:
         q, qt = _data(mbs, s_q), _data(mbs, s_qt)
         t = q[:, 0]
         runner.check_finite("stroke", t, q[:, 2], ESA_LINE_M, DIVERGENCE_HINT)
-        return t, lg.three_mass_channels(gm, t, q[:, 1], qt[:, 1], q[:, 2], qt[:, 2])
+        u = _data(mbs, s_u)[:, 1] if s_u is not None else None
+        return t, lg.three_mass_channels(gm, t, q[:, 1], qt[:, 1], q[:, 2], qt[:, 2], u=u)
 
     return runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT, meta={"lever_ratio": gm.r}, keep=keep)
 
@@ -281,6 +294,9 @@ def build_rigid(case: lg.LslgCase, gm: lg.GearModel) -> runner.BuiltModel:
 def simulate(case: lg.LslgCase, model: str = "three_mass", progress: bool = False,
              options: dict | None = None) -> Result:
     gm = lg.gear_model(case)
+    if gm.maxwell is not None and model != "three_mass":
+        raise UserInputError(f"key 'esa.hysteresis_fraction' = {case.esa.hysteresis_fraction!r}: the "
+                             f"hysteresis branch is built in the three_mass model only; expected 0 for --model {model}")
     if model == "three_mass":
         built = build_three_mass(case, gm)
     elif model == "rigid":
