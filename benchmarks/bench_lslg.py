@@ -87,7 +87,7 @@ def run(smoke: bool) -> list[dict]:
         figures.append(fig("lslg_sweep30_flexible_wall_2_workers_s", t_swf, "s",
                            f"30-condition sweep (studies module, 2 workers), flexible lever ({nf} ok; "
                            "includes each worker's CB-body preparation)"))
-        base = None
+        base, prev = None, None
         for n in (4, 8, 12):
             r = simulate(load_case(MULTIBODY, {"simulation.end_time_s": 0.3, "leg.n_modes": n}), model="flexible")
             if base is not None:

@@ -15,7 +15,6 @@ import numpy as np
 
 from flexland.analysis.plots import plot_channels
 from flexland.api import compare_case, load_case, simulate
-from flexland.systems import lslg_gear as lg
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "cases"

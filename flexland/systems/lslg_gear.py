@@ -22,7 +22,8 @@ heavier outboard end (axle fitting) pulls its GC from mid-length (0.56 m) toward
 
 Why not eqs 5-8 as printed. Eq 7 (whole gear: F_tyre = sum of m (x'' + g)) minus eqs 5 and
 6 leaves m_gear (x3'' + g) = F_tyre - (F_tyre - m_gear g) = m_gear g, i.e. eq 8 reduces to
-x3'' = 0: the wheel would never decelerate. The missing relation is the lever kinematics:
+x3'' = 0 (with the lift that eq 5 has and eq 7 lacks: x3'' = -C_L M g / m_gear, a constant):
+the wheel's acceleration does not depend on the tyre force, it would never decelerate. The missing relation is the lever kinematics:
 the wheel is tied to the leg. A consistent model (rigid lever, small rotation, the paper's
 assumption that theta hardly changes):
 
@@ -47,6 +48,19 @@ m_leg g for r_c = 1) and the hinge force on the leg H = F_ESA - (M g - L) - M x1
 F_w,l; the first row is eq 7. So the model keeps every relation the paper states and adds
 only the kinematic tie that eq 8 lacks.
 
+Models (``SYSTEM.engines``): ``three_mass`` (these equations; scipy DOP853 reference and an
+exudyn implementation with the lever tie as a constraint), ``rigid`` and ``flexible``
+(exudyn multibody lever: rigid body / gmsh-Craig-Bampton FFRF tube, large rotations), and the
+scipy truth model ``bouc_wen_esa`` (Bouc-Wen absorber, for synthetic campaigns only).
+``lever.mass_model``: "paper" (leg GC at the ESA, J = 0, §2) or "tube" (the tube of
+``leg.part``: GC at mid-length, its own inertia; required by ``flexible``).
+
+Options beyond the paper's linear model, all off in its cases: ESA stiffening beyond ~40 mm
+(``esa.stiffening_n_m2``), the ``elastomer_hysteresis`` extension (a standard linear solid:
+``esa.hysteresis_fraction`` of k1 in a Maxwell branch with ``esa.hysteresis_relaxation_time_s``;
+three-mass models), the ISO 8608 runway (``runway.enabled``). The drop test of §4 is the same
+system with no lift and the gear inside the drop weight (``cases/lslg_drop_test.toml``).
+
 Channels are computed from the states by :func:`three_mass_channels` (shared by the scipy
 reference and the exudyn three-mass model); the exudyn multibody models (rigid lever, FFRF
 tube) compute the same channels from their own sensors.
@@ -54,7 +68,7 @@ tube) compute the same channels from their own sensors.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np

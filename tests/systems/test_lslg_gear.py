@@ -1,7 +1,6 @@
 """Seed 004 lever-spring gear: the consistent three-mass model (scipy and exudyn), the rigid
 multibody lever, and the paper's own checks (Table 1 reading, Simulink figure, damping
 readings, runway roughness). Physics is asserted, not that code ran."""
-import dataclasses
 
 import numpy as np
 import pytest
