@@ -4,8 +4,8 @@ imports run one way.
 1. No module outside ``flexland/systems/`` and ``flexland/engine/<engine>/`` names a
    registered system or one of the channels the systems declare (as a string literal), or
    parses family suffixes (``.isdigit()``): code above the engines reads the SystemSpec.
-2. Layers (low -> high): errors/results/schema, physics, systems, case loading (registry +
-   inheritance), fem, engine, analysis, validation/study, api, cli/commands. A module imports only its own layer or
+2. Layers (low -> high): errors/results/schema, physics, fem (parts -> reduced bodies),
+   systems, case loading (registry + inheritance), engine, analysis, validation/study, api, cli/commands. A module imports only its own layer or
    lower ones (function-local imports included), and the package import graph has no cycle.
 3. exudyn is imported only in ``flexland/engine/exudyn/``.
 """
@@ -62,9 +62,9 @@ def test_no_system_or_channel_names_above_the_engines():
 LAYERS = [
     {"flexland", "flexland.errors", "flexland.results", "flexland.schema"},
     {"flexland.physics"},
+    {"flexland.fem"},
     {"flexland.systems"},
     {"flexland.case"},
-    {"flexland.fem"},
     {"flexland.engine"},
     {"flexland.analysis"},
     {"flexland.validation", "flexland.study"},

@@ -21,11 +21,11 @@ from __future__ import annotations
 
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from flexland.errors import UserInputError
+from flexland.schema import read_toml
 
 SHAPES = ("tube", "box_beam")
 INTERFACE_NAMES = ("end_a", "end_b", "mid")
@@ -93,10 +93,7 @@ def load_part(path: str | Path) -> Part:
     label = path.name
     if not path.is_file():
         raise UserInputError(f"{path}: part file not found: expected an existing .toml file")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"{label}: not valid TOML: {str(exc).splitlines()[0]}") from None
+    data = read_toml(path)  # one-line errors for invalid TOML, binary or non-UTF-8 files
     return part_from_dict(data, label=label, default_name=path.stem, source=str(path))
 
 

@@ -73,8 +73,9 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.case import quantity, section
+from flexland.schema import quantity, section
 from flexland.errors import UserInputError
+from flexland.fem.part import load_part
 from flexland.physics import elastomer, runway, tyre
 from flexland.systems.sections import Simulation, numeric_fields
 from flexland.systems.spec import G0, CauseModel, ChannelSpec, Metric, Param, SystemSpec, direct_overrides
@@ -288,8 +289,6 @@ def tube_section(case: LslgCase) -> TubeSection | None:
     """The tube of ``leg.part`` (no meshing; None without a part)."""
     if not case.leg.part:
         return None
-    from flexland.fem.part import load_part
-
     part = load_part(part_path(case))
     if part.shape != "tube":
         raise UserInputError(f"key 'leg.part' = {case.leg.part!r}: expected shape 'tube', got {part.shape!r}")
