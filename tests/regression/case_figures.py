@@ -29,6 +29,7 @@ from flexland import __version__ as FLEXLAND_VERSION
 from flexland.analysis.metrics import headline_metrics
 from flexland.analysis.runs import simulate
 from flexland.case import load_case
+from flexland.errors import UserInputError
 from flexland.systems.registry import system_of
 from tests.conftest import coarse_part_overrides
 
@@ -59,7 +60,12 @@ def _runs(path: Path, part_dir: Path) -> list[dict]:
             overrides = dict(spec.smoke_overrides)
             overrides.update(coarse_part_overrides(spec, load_case(path, overrides), part_dir,
                                                    COARSE_FACTOR))
-        res = simulate(load_case(path, overrides), model=model)
+        try:
+            res = simulate(load_case(path, overrides), model=model)
+        except UserInputError as exc:  # the case does not admit this model: stored as such
+            runs.append({"model": model, "rel_tolerance": 0.0, "not_applicable": str(exc),
+                         "figures": {}})
+            continue
         figs = {k: float(v) for k, v in headline_metrics(res, spec).items()}
         runs.append({"model": model,
                      "rel_tolerance": REL_TOLERANCE.get(model, FLEXIBLE_REL_TOLERANCE),
@@ -143,6 +149,10 @@ def compare(stored: dict, fresh: dict) -> list[str]:
         ref = old.get(run["model"])
         if ref is None:
             problems.append(f"{fresh['case']}: model {run['model']} has no stored figures")
+            continue
+        if run.get("not_applicable") != ref.get("not_applicable"):
+            problems.append(f"{fresh['case']} {run['model']}: applicability changed: "
+                            f"{run.get('not_applicable')!r} vs stored {ref.get('not_applicable')!r}")
             continue
         tol = float(ref["rel_tolerance"])
         for key, v in run["figures"].items():
