@@ -1,6 +1,6 @@
 """Case files: TOML -> frozen dataclasses, with one-line validation errors.
 
-A case file names its ``system`` (e.g. ``"drop_rig"``); the system module declares the case
+A case file names its ``system`` (a registered system name); the system module declares the case
 schema as nested frozen dataclasses whose fields carry SI units in their names and bounds in
 their metadata (:func:`quantity`). Every value, from the file or from a ``--set`` override,
 passes the same checks: unknown key (with a "did you mean"), missing key, wrong type,
