@@ -147,3 +147,33 @@ def _jsonable(x):
     if isinstance(x, np.ndarray):
         return x.tolist()
     raise TypeError(f"not JSON serialisable: {type(x)}")
+
+
+def check_output_dir(path: str | Path, what: str = "--out") -> Path:
+    """Validate an output folder *before* computing: it must be a directory or creatable, and
+    writable. One-line ``UserInputError`` otherwise (an existing file, a path under a file,
+    a read-only or special location). Creates the folder."""
+    import os
+
+    out = Path(path)
+    for parent in [out, *out.parents]:
+        if parent.exists():
+            if not parent.is_dir():
+                raise UserInputError(f"{what} {str(path)!r}: {parent} is not a directory: "
+                                     "expected a folder path")
+            break
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserInputError(f"{what} {str(path)!r}: cannot create the folder ({exc.strerror}): "
+                             "expected a writable folder path") from None
+    probe = out / ".flexland-write-test"
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise UserInputError(f"{what} {str(path)!r}: not writable ({exc.strerror}): "
+                             "expected a writable folder path") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise UserInputError(f"{what} {str(path)!r}: not writable: expected a writable folder path")
+    return out

@@ -9,6 +9,7 @@ from flexland.analysis import convergence, report
 from flexland.analysis.runs import as_case, simulate
 from flexland.case import write_resolved_case
 from flexland.errors import UserInputError
+from flexland.results import check_output_dir
 from flexland.systems.registry import system_of
 from flexland.systems.spec import get_dotted
 
@@ -30,6 +31,7 @@ def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid
     if bad or not models:
         raise UserInputError(f"--models {','.join(models)!r}: expected a comma list of "
                              f"{', '.join(offered)} (system {spec.name!r})")
+    check_output_dir(out_dir)  # before computing
     results, metrics, timing = {}, {}, {}
     for model in models:
         if progress:

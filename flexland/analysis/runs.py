@@ -12,7 +12,7 @@ from flexland.analysis.metrics import summarize
 from flexland.analysis.plots import plot_channels
 from flexland.case import load_case, resolved_case_toml, write_resolved_case
 from flexland.engine.base import simulate as engine_simulate
-from flexland.results import Result, write_json
+from flexland.results import Result, check_output_dir, write_json
 from flexland.systems.registry import system_of
 
 
@@ -50,14 +50,13 @@ def run_case(case_or_path, model: str = "rigid", overrides=(), out_dir: str | Pa
     Returns (result, summary)."""
     case = as_case(case_or_path, overrides)
     spec = system_of(case)
+    out = check_output_dir(out_dir) if out_dir is not None else None  # before computing
     result = simulate(case, model=model, engine=engine, progress=progress)
     summary = summarize(result, spec, case)
     summary.update({"case": case.name, "system": spec.name, "model": model,
                     "wall_time_s": result.meta.get("wall_time_s"),
                     "engine": {k: v for k, v in result.meta.items() if k != "dense"}})
-    if out_dir is not None:
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
+    if out is not None:
         result.save(out, case_hash=case_sha256(case))
         write_json(out / "summary.json", summary)
         write_resolved_case(case, out)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from flexland.results import check_output_dir
 from flexland.study.executors import Task, make_executor, run_sample
 from flexland.study.report import write_report
 from flexland.study.store import StudyStore, check_backend
@@ -53,6 +54,7 @@ def run_study(spec, out_dir, executor=None, workers: int | None = None,
     """
     t0 = time.perf_counter()
     check_backend()
+    check_output_dir(out_dir)  # an unusable --out fails before any sample runs
     executor = executor if executor is not None else make_executor(workers, scheduler)
     with executor:  # connects / starts first: a bad --scheduler writes nothing
         store = StudyStore(out_dir)

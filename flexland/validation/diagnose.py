@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.results import write_json
+from flexland.results import check_output_dir, write_json
 from flexland.systems.spec import ROLE_ACCEL, ROLE_STROKE
 from flexland.validation import fit
 from flexland.validation.artefacts import fit_sensor_lowpass
@@ -139,6 +139,8 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     ``out_dir`` when given. ``causes``: restrict to these cause ids."""
     t_start = time.perf_counter()
     camp = load_campaign(campaign_dir)
+    if out_dir is not None:
+        check_output_dir(out_dir)  # before the fits, not after them
     settings = fit.settings_for(camp)
     ev = fit.Evaluator(camp, settings)
     spec = camp.spec()
