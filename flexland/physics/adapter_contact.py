@@ -130,5 +130,13 @@ def pad_force_local(q, w, pad_height_m: float, cp: contact.ContactParams,
     return [ft[0], ft[1], normal], normal, g, g_t, speed
 
 
+def pad_centre_friction_local(w, total_normal_n, fp: StepFrictionParams, xp=np):
+    """Friction of the whole pad acting at the base centre (``friction_model = "central"``):
+    from the centre's slip w (launcher axes) and the summed normal force. Returns (force
+    list, slip speed)."""
+    ft = friction_force_2d([w[0], w[1]], total_normal_n, fp, xp)
+    return [ft[0], ft[1], 0.0 * ft[0]], xp.sqrt(w[0] * w[0] + w[1] * w[1])
+
+
 def world_force(local_force, pose):
     return _mul(pose[0], local_force)

@@ -145,10 +145,21 @@ class Adapters(ContactSet):
         return super().validate()
 
 
+PAD_FRICTION_MODELS = ("distributed", "central")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Pad(ContactSet):
+    """The base ring on the launchpad. Normal forces act at the ring points (the base's tilt
+    stiffness). Friction either at each ring point from its own slip (``distributed``: a
+    friction torque about the axis up to mu W r) or as one force at the base centre from the
+    centre's slip and the whole normal force (``central``: no friction lever about the axis,
+    the single contact incident an ADAMS solid-to-solid contact of two flat faces reports)."""
+
     contact_points: int = quantity(8, ge=3, le=64, doc="points of the base ring on the pad")
     contact_radius_m: float = quantity(gt=0, lt=10, doc="base ring radius")
+    friction_model: str = quantity("central", choices=PAD_FRICTION_MODELS,
+                                   doc="where the pad friction acts (see Pad)")
 
 
 @dataclass(frozen=True, kw_only=True)

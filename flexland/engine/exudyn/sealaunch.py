@@ -82,8 +82,12 @@ def add_compiled_contacts(mbs, ground, marker_cg, case, keep: list):
 
 
 def add_point_contacts(mbs, ground, body, case, a_pts, p_pts, keep: list):
-    """One Cartesian connector per contact with the numpy (python) or symbolic law."""
+    """One Cartesian connector per contact with the numpy (python) or symbolic law (the pad's
+    friction at each of its points: ``pad.friction_model = "distributed"`` only)."""
     path = case.simulation.force_path
+    if case.pad.friction_model != "distributed":
+        raise UserInputError(f"key 'simulation.force_path' = {path!r}: the per-contact paths "
+                             "model pad.friction_model = 'distributed' only; use 'compiled'")
     a_cp, a_fp = case.adapters.normal(), case.adapters.friction()
     p_cp, p_fp = case.pad.normal(1.0 / len(p_pts)), case.pad.friction()
     motion = case.vessel.motion()
@@ -109,8 +113,8 @@ def configure_solver(settings, case) -> None:
     """Newton tolerances for MN-scale contact forces (the runner's defaults suit N-scale drop
     rigs); the step adapts only where Newton fails (stick-slip transitions)."""
     ti = settings.timeIntegration
-    ti.newton.relativeTolerance = 1e-8
-    ti.newton.absoluteTolerance = 1e-6
+    ti.newton.relativeTolerance = 1e-6
+    ti.newton.absoluteTolerance = 1e-3
     ti.adaptiveStep = True
     ti.minimumStepSize = 1e-7
 

@@ -41,44 +41,57 @@ def cycle_rate(t, y, period_s):
 
 
 def contact_histories(case, t, pos, vel, omega, rot_v, pose, body_points=None):
-    """Per-contact states and forces over the run. ``body_points``: optional (k, n, 3) world
-    positions (and velocities) of the contact points when the vehicle is flexible; default
-    rigid: p = x + R_V a, v = x' + omega x (R_V a)."""
+    """Per-contact states and forces over the run (the laws of flexland.physics.adapter_contact
+    on the sampled states). ``body_points``: optional {kind: [(p, v), ...]} world positions and
+    velocities of the contact points (a flexible vehicle); default rigid: p = x + R_V a,
+    v = x' + omega x (R_V a). With ``pad.friction_model = "central"`` the pad points carry
+    their normal forces only and one "pad_centre" entry the pad's friction."""
     rl, wl, o, o_t = pose
     # nested-list pose over arrays, the form the laws take
     lpose = ([[rl[:, i, j] for j in range(3)] for i in range(3)], [wl[:, i] for i in range(3)],
              [o[:, i] for i in range(3)], [o_t[:, i] for i in range(3)])
     to_cg = np.array([0.0, 0.0, case.vehicle.cg_height_m()])   # vehicle points from the CG
-    a_pts = sysdef.adapter_points_vehicle(case) - to_cg
-    p_pts = sysdef.pad_points_vehicle(case) - to_cg
-    n_pad = len(p_pts)
+    points = {"adapter": sysdef.adapter_points_vehicle(case) - to_cg,
+              "pad": sysdef.pad_points_vehicle(case) - to_cg,
+              "pad_centre": -to_cg[None, :]}
+    central = case.pad.friction_model == "central"
     a_cp, a_fp = case.adapters.normal(), case.adapters.friction()
-    p_cp, p_fp = case.pad.normal(1.0 / n_pad), case.pad.friction()
+    p_cp, p_fp = case.pad.normal(1.0 / len(points["pad"])), case.pad.friction()
+    no_friction = ac.StepFrictionParams(0.0, 0.0, p_fp.static_transition_velocity_m_s,
+                                        p_fp.dynamic_transition_velocity_m_s)
     out = []
-    for kind, pts in (("adapter", a_pts), ("pad", p_pts)):
-        for k, local in enumerate(pts):
+    pad_normal = 0.0
+    for kind in ("adapter", "pad", "pad_centre"):
+        if kind == "pad_centre" and not central:
+            continue
+        for k, local in enumerate(points[kind]):
             if body_points is not None:
                 p, v = body_points[kind][k]
             else:
                 arm = rot_v @ local
                 p, v = pos + arm, vel + np.cross(omega, arm)
             q, w = ac.relative_state([p[:, i] for i in range(3)], [v[:, i] for i in range(3)], lpose)
+            cp = a_cp if kind == "adapter" else p_cp
+            fp = a_fp if kind == "adapter" else (no_friction if central and kind == "pad" else p_fp)
             if kind == "adapter":
-                f, nf, g, g_t, s = ac.adapter_force_local(q, w, case.guide_radius_m(), a_cp, a_fp)
-                cp, fp = a_cp, a_fp
+                f, nf, g, g_t, s = ac.adapter_force_local(q, w, case.guide_radius_m(), cp, fp)
+            elif kind == "pad":
+                f, nf, g, g_t, s = ac.pad_force_local(q, w, case.pad_height_m(), cp, fp)
+                pad_normal = pad_normal + nf
             else:
-                f, nf, g, g_t, s = ac.pad_force_local(q, w, case.pad_height_m(), p_cp, p_fp)
-                cp, fp = p_cp, p_fp
+                f, s = ac.pad_centre_friction_local(w, pad_normal, fp)
+                nf, g, g_t = 0.0 * s, np.zeros_like(s), np.zeros_like(s)
             f_local = np.column_stack(f)
             f_world = np.einsum("nij,nj->ni", rl, f_local)
             v_launcher = o_t + np.cross(wl, p - o)
             f_t = f_local + nf[:, None] * _normal_dir(kind, q)   # the friction part
+            friction_w = ac.dissipated_friction_power_w(s, pad_normal if kind == "pad_centre"
+                                                        else nf, fp)
             out.append({"kind": kind, "p": p, "q": np.column_stack(q), "f_local": f_local,
                         "f_world": f_world, "normal": nf, "g": g, "g_t": g_t, "speed": s,
                         "f_t": f_t, "friction": np.linalg.norm(f_t, axis=1),
                         "elastic_j": contact.impact_elastic_energy_j(g, cp),
-                        "diss_w": (nf - contact.impact_elastic_force_n(g, cp)) * g_t
-                        + ac.dissipated_friction_power_w(s, nf, fp),
+                        "diss_w": (nf - contact.impact_elastic_force_n(g, cp)) * g_t + friction_w,
                         "base_w": np.einsum("ni,ni->n", f_world, v_launcher)})
     return out
 
@@ -89,6 +102,8 @@ def _normal_dir(kind, q):
     if kind == "adapter":
         rho = np.hypot(q[0], q[1])
         return np.column_stack([q[0] / rho, q[1] / rho, 0.0 * rho])
+    if kind == "pad_centre":
+        return np.zeros((np.shape(q[0])[0], 3))
     return np.column_stack([0.0 * q[0], 0.0 * q[0], -1.0 + 0.0 * q[0]])
 
 
@@ -113,7 +128,7 @@ def channels(case, t, pos, vel, omega, rot_v, extra_energy=None, body_points=Non
     ch["cg_offset_x"], ch["cg_offset_y"] = q_cg[:, 0], q_cg[:, 1]
     ch["cg_path_x"], ch["cg_path_y"] = pos[:, 0], pos[:, 1]
     adapters = [c for c in contacts if c["kind"] == "adapter"]
-    pads = [c for c in contacts if c["kind"] == "pad"]
+    pads = [c for c in contacts if c["kind"] in ("pad", "pad_centre")]
     for i, c in enumerate(adapters):
         ch[f"adapter_force_{i + 1}"] = c["normal"]
         ch[f"adapter_friction_{i + 1}"] = c["friction"]
@@ -121,7 +136,8 @@ def channels(case, t, pos, vel, omega, rot_v, extra_energy=None, body_points=Non
     ch["pad_friction"] = np.linalg.norm(sum(c["f_t"] for c in pads), axis=1)
     for name, group in (("pad_friction_torque", pads), ("adapter_friction_torque", adapters)):
         ch[name] = sum(np.cross(c["q"], c["f_t"])[:, 2] for c in group)
-    ch["pad_slip_speed"] = np.max([c["speed"] for c in pads], axis=0)
+    slipping = [c for c in pads if c["kind"] == "pad_centre"] or pads
+    ch["pad_slip_speed"] = np.max([c["speed"] for c in slipping], axis=0)
     ch["adapter_slip_speed"] = np.max([c["speed"] for c in adapters], axis=0)
     # energy: kinetic + gravity + contact elastic + dissipated - base work - wind work
     v_ = case.vehicle

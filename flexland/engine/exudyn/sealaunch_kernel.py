@@ -34,7 +34,7 @@ except ImportError:  # pragma: no cover - exercised only without numba
         return f
     HAVE_NUMBA = False
 
-KIND_ADAPTER, KIND_PAD = 0, 1
+KIND_ADAPTER, KIND_PAD, KIND_PAD_NORMAL = 0, 1, 2  # pad point with friction / normal only
 SPEED_EPS_M_S = 1e-12  # as flexland.physics.adapter_contact
 
 
@@ -69,10 +69,13 @@ def contact_wrench(t, dx, dy, dz, r1, r2, r3, vx, vy, vz, wx, wy, wz, cg0, pts, 
                    motion):
     """Summed contact force and torque on the vehicle at its CG (world), returned negated.
 
-    cg0 (3): CG at t = 0; pts (n, 3): contact points from the CG in vehicle axes; kinds (n):
-    0 adapter, 1 pad; cpar (2, 9): per kind [k, e, dmax, c, mu_s, mu_d, V_s, V_d, geometry]
-    (geometry: guideway radius, pad height); motion (10): roll amp, pitch amp, omega, roll
-    phase, pitch phase, ramp time, heave amp, heave phase."""
+    cg0 (3): CG at t = 0; pts (n + 1, 3): contact points from the CG in vehicle axes, the
+    last one the base centre; kinds (n): 0 adapter, 1 pad point with its own friction, 2 pad
+    point carrying its normal force only (its friction then acts once, at the base centre,
+    from the centre's slip and the summed normal force: ``pad.friction_model = "central"``);
+    cpar (2, 9): adapters / pad [k, e, dmax, c, mu_s, mu_d, V_s, V_d, geometry] (geometry:
+    guideway radius, pad height); motion (10): roll amp, pitch amp, omega, roll phase, pitch
+    phase, ramp time, heave amp, heave phase."""
     # vehicle rotation R = Rx(r1) Ry(r2) Rz(r3)
     c1, s1, c2, s2, c3, s3 = math.cos(r1), math.sin(r1), math.cos(r2), math.sin(r2), \
         math.cos(r3), math.sin(r3)
@@ -98,7 +101,11 @@ def contact_wrench(t, dx, dy, dz, r1, r2, r3, vx, vy, vz, wx, wy, wz, cg0, pts, 
     l20, l21, l22 = -sb, cb * sa, cb * ca
     ox_, oy_, oz_ = a_t * cb, b_t, -a_t * sb
     fx = fy = fz = mx = my = mz = 0.0
-    for k in range(pts.shape[0]):
+    n_central = 0.0
+    for k in range(kinds.shape[0] + 1):
+        kk = kinds[k] if k < kinds.shape[0] else -1
+        if kk == -1 and n_central == 0.0:
+            break
         # contact point and its velocity (world)
         ax = v00 * pts[k, 0] + v01 * pts[k, 1] + v02 * pts[k, 2]
         ay = v10 * pts[k, 0] + v11 * pts[k, 1] + v12 * pts[k, 2]
@@ -118,9 +125,9 @@ def contact_wrench(t, dx, dy, dz, r1, r2, r3, vx, vy, vz, wx, wy, wz, cg0, pts, 
         w0 = l00 * sx + l10 * sy + l20 * sz
         w1 = l01 * sx + l11 * sy + l21 * sz
         w2 = l02 * sx + l12 * sy + l22 * sz
-        kk = kinds[k]
-        kc, ec, dm, cc = cpar[kk, 0], cpar[kk, 1], cpar[kk, 2], cpar[kk, 3]
-        mus, mud, vs, vd, geo = cpar[kk, 4], cpar[kk, 5], cpar[kk, 6], cpar[kk, 7], cpar[kk, 8]
+        row = 0 if kk == KIND_ADAPTER else 1
+        kc, ec, dm, cc = cpar[row, 0], cpar[row, 1], cpar[row, 2], cpar[row, 3]
+        mus, mud, vs, vd, geo = cpar[row, 4], cpar[row, 5], cpar[row, 6], cpar[row, 7], cpar[row, 8]
         if kk == KIND_ADAPTER:
             rho = math.sqrt(q0 * q0 + q1 * q1)
             n0, n1 = q0 / rho, q1 / rho
@@ -131,13 +138,21 @@ def contact_wrench(t, dx, dy, dz, r1, r2, r3, vx, vy, vz, wx, wy, wz, cg0, pts, 
             spd = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2 + SPEED_EPS_M_S * SPEED_EPS_M_S)
             sc = -_mu(spd, mus, mud, vs, vd) * nf / spd
             f0, f1, f2 = -nf * n0 + sc * t0, -nf * n1 + sc * t1, sc * t2
+        elif kk == -1:          # the base centre: friction of the whole pad, no normal
+            spd = math.sqrt(w0 * w0 + w1 * w1 + SPEED_EPS_M_S * SPEED_EPS_M_S)
+            sc = -_mu(spd, mus, mud, vs, vd) * n_central / spd
+            f0, f1, f2 = sc * w0, sc * w1, 0.0
         else:
             g = geo - q2
             g_t = -w2
             nf = _normal(g, g_t, kc, ec, dm, cc)
-            spd = math.sqrt(w0 * w0 + w1 * w1 + SPEED_EPS_M_S * SPEED_EPS_M_S)
-            sc = -_mu(spd, mus, mud, vs, vd) * nf / spd
-            f0, f1, f2 = sc * w0, sc * w1, nf
+            if kk == KIND_PAD_NORMAL:
+                n_central += nf
+                f0, f1, f2 = 0.0, 0.0, nf
+            else:
+                spd = math.sqrt(w0 * w0 + w1 * w1 + SPEED_EPS_M_S * SPEED_EPS_M_S)
+                sc = -_mu(spd, mus, mud, vs, vd) * nf / spd
+                f0, f1, f2 = sc * w0, sc * w1, nf
         # back to world, summed at the CG
         gx = l00 * f0 + l01 * f1 + l02 * f2
         gy = l10 * f0 + l11 * f1 + l12 * f2
@@ -158,8 +173,10 @@ def kernel_data(case) -> tuple:
     cg_h = case.vehicle.cg_height_m()
     a_pts = sysdef.adapter_points_vehicle(case) - [0.0, 0.0, cg_h]
     p_pts = sysdef.pad_points_vehicle(case) - [0.0, 0.0, cg_h]
-    pts = np.ascontiguousarray(np.vstack([a_pts, p_pts]), dtype=np.float64)
-    kinds = np.array([KIND_ADAPTER] * len(a_pts) + [KIND_PAD] * len(p_pts), dtype=np.int64)
+    centre = np.array([[0.0, 0.0, -cg_h]])
+    pts = np.ascontiguousarray(np.vstack([a_pts, p_pts, centre]), dtype=np.float64)
+    pad_kind = KIND_PAD if case.pad.friction_model == "distributed" else KIND_PAD_NORMAL
+    kinds = np.array([KIND_ADAPTER] * len(a_pts) + [pad_kind] * len(p_pts), dtype=np.int64)
     rows = []
     for cset, share, geo in ((case.adapters, 1.0, case.guide_radius_m()),
                              (case.pad, 1.0 / len(p_pts), case.pad_height_m())):
