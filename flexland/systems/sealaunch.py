@@ -322,6 +322,8 @@ CHANNELS = (
     ChannelSpec("cg_path_y", "m", "vehicle CG world y (horizontal path, Sec. 3.3)"),
     ChannelSpec("adapter_force", "N", "normal force of adapter i on its guideway", count=N_ADAPTERS,
                 peak=True, measured=True, display=("adapter force [kN]", 1e-3)),
+    ChannelSpec("adapter_force_max", "N", "largest adapter normal force at each instant (envelope)",
+                display=("largest adapter force [kN]", 1e-3)),
     ChannelSpec("adapter_friction", "N", "friction force magnitude of adapter i", count=N_ADAPTERS),
     ChannelSpec("pad_force", "N", "launchpad normal force on the vehicle base (all points)",
                 peak=True, display=("pad force [kN]", 1e-3)),
@@ -352,8 +354,8 @@ HEADLINE = (
            scale=DEG, filterable=False),
     Metric("max_abs_roll_deg", "roll", "Largest |roll|", "deg", reduce="max_abs", scale=DEG,
            filterable=False),
-    Metric("peak_adapter_force_n", "adapter_force", "Peak adapter force, any adapter", "N",
-           over_family=True, display_scale=1e-3, display_unit="kN"),
+    Metric("peak_adapter_force_n", "adapter_force_max", "Peak adapter force, any adapter", "N",
+           display_scale=1e-3, display_unit="kN"),
     Metric("peak_pad_force_n", "pad_force", "Peak launchpad force", "N", display_scale=1e-3,
            display_unit="kN", in_table=False),
 )
@@ -391,7 +393,7 @@ SYSTEM = SystemSpec(
     energy_tolerance=0.02,
     smoke_overrides={"simulation.end_time_s": 2.0, "vessel.ramp_time_s": 2.0},
     plot_channels=("roll", "vessel_roll", "adapter_force_1", "pad_friction"),
-    roles={"load": "adapter_force", "contact_force": "pad_force"},
+    roles={"load": "adapter_force_max", "contact_force": "pad_force"},
     onset_channels=(),
     causes={"footpad_friction": CauseModel(
         (Param("adapter_friction_scale", 0.2, 5.0, log=True),

@@ -132,6 +132,7 @@ def channels(case, t, pos, vel, omega, rot_v, extra_energy=None, body_points=Non
     for i, c in enumerate(adapters):
         ch[f"adapter_force_{i + 1}"] = c["normal"]
         ch[f"adapter_friction_{i + 1}"] = c["friction"]
+    ch["adapter_force_max"] = np.max([c["normal"] for c in adapters], axis=0)
     ch["pad_force"] = sum(c["normal"] for c in pads)
     ch["pad_friction"] = np.linalg.norm(sum(c["f_t"] for c in pads), axis=1)
     for name, group in (("pad_friction_torque", pads), ("adapter_friction_torque", adapters)):
