@@ -113,6 +113,7 @@ def summarize(result: Result, spec, case) -> dict:
     out["metrics"] = {m.key: metric_value(result, m)[0] for m in spec.headline}
     out["units"] = {m.key: m.unit for m in spec.headline}
     out["study_metrics"] = study_metrics(result, spec)
+    out["study_units"] = {m.key: m.unit for m in spec.study}
     if ENERGY_ERROR in result.channels:
         scale = float(spec.impact_energy_j(case))
         err = float(np.max(np.abs(result.channels[ENERGY_ERROR])))

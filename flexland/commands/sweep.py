@@ -61,7 +61,8 @@ def main(args) -> int:
     for text in args.surface:
         resp, _, form = text.partition(":")
         extra.append(SurfaceSpec(resp, form or "nsf", ()))
-        check_surface(extra[-1], spec.design.keys, spec.channel_metrics, f"--surface {text!r}")
+        check_surface(extra[-1], spec.design.keys, spec.channel_metrics, f"--surface {text!r}",
+                      spec.system_metrics)
     if extra:
         spec = dataclasses.replace(spec, surfaces=spec.surfaces + tuple(extra))
     if args.dry_run:

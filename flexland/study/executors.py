@@ -11,6 +11,7 @@ Dask is optional: it is imported only when a Dask executor is made.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import math
 import multiprocessing
 import os
 import time
@@ -58,6 +59,10 @@ def metrics_from_summary(summary: dict) -> dict:
            "max_stroke_m": env("stroke"),
            "peak_ground_force_n": env("ground_force"),
            "energy_error": _num(summary.get("energy", {}).get("relative_error"))}
+    for k, v in {**summary.get("metrics", {}), **summary.get("study_metrics", {})}.items():
+        if isinstance(v, (int, float)) and not isinstance(v, bool) \
+                and not (k in out and math.isfinite(out[k])):   # the system's own metrics
+            out[k] = float(v)
     skip = {"wall_time_s", "peak_accel_g"}
     for k, v in summary.items():
         if k not in skip and isinstance(v, (int, float)) and not isinstance(v, bool):
@@ -108,6 +113,7 @@ def run_sample(task: Task) -> dict:
         metrics = metrics_from_summary(summary)
         extra, units = channel_extrema(result, task.channel_metrics)
         metrics.update(extra)
+        units = {**summary.get("units", {}), **summary.get("study_units", {}), **units}
         rec = {"status": "ok", "reason": "", "metrics": metrics, "units": units}
     except Exception as exc:  # a failed sample is data, not a crash
         rec = {"status": "failed", "reason": _one_line(exc), "metrics": {}}

@@ -38,7 +38,7 @@ def fit_study_surfaces(spec, records: dict, out_dir: Path, surfaces) -> list[dic
             out.append(entry)
             continue
         fig = f"surface_{n}_{s.response}_{s.form}.png"
-        plot_surface(fit, x, y, out_dir / fig, unit=METRIC_UNITS.get(s.response, ""))
+        plot_surface(fit, x, y, out_dir / fig, unit=metric_units(records.values()).get(s.response, ""))
         entry.update(fit.summary())
         entry["figure"] = fig
         out.append(entry)

@@ -62,6 +62,7 @@ class StudySpec:
     reference: dict = field(default_factory=dict)
     source_dir: str = ""                 # relative paths in the case resolve from here
     seed_key: str | None = None          # the per-sample seed key (not an input to fit)
+    system_metrics: tuple = ()           # the base case's system's headline + study metric keys
 
     def sample_overrides(self, i: int) -> dict:
         ov = dict(self.fixed)
@@ -78,19 +79,28 @@ class StudySpec:
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-def known_metrics(channel_metrics=()) -> list[str]:
-    """Metric names a study can produce (core, requested channel extrema, automatic ones)."""
+def known_metrics(channel_metrics=(), system_metrics=()) -> list[str]:
+    """Metric names a study can produce (core, the system's headline and study metrics,
+    requested channel extrema, automatic ones)."""
     from flexland.study.executors import AUTO_CHANNEL_METRICS
     from flexland.study.store import METRIC_UNITS
 
     extra = [f"{m}_{c}" for m, c in tuple(channel_metrics) + AUTO_CHANNEL_METRICS]
-    return list(dict.fromkeys(list(METRIC_UNITS) + extra))
+    return list(dict.fromkeys(list(METRIC_UNITS) + list(system_metrics) + extra))
 
 
-def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str) -> None:
+def system_metric_keys(case) -> tuple:
+    """Headline and study metric keys of the system of ``case`` (what a sample reports)."""
+    from flexland.systems.registry import system_of
+
+    spec = system_of(case)
+    return tuple(dict.fromkeys(m.key for m in spec.headline + spec.study))
+
+
+def check_surface(s: SurfaceSpec, keys, channel_metrics, where: str, system_metrics=()) -> None:
     from flexland.study.response_surface import FORMS
 
-    names = known_metrics(channel_metrics)
+    names = known_metrics(channel_metrics, system_metrics)
     if s.response not in names:
         close = difflib.get_close_matches(s.response, names, n=1, cutoff=0.5)
         hint = f" (did you mean '{close[0]}'?)" if close else f"; expected one of {', '.join(names)}"
@@ -258,9 +268,10 @@ def build_spec(case: str | dict | None = None, vary=(), dists=(), sets=(), lhs: 
                          k in int_keys)
 
     chan = tuple(dict.fromkeys(tuple(st["metrics"]) + tuple(parse_metric(m) for m in metrics)))
+    sys_metrics = system_metric_keys(base_case)
     for s in st["surfaces"]:
-        check_surface(s, des.keys, chan, f"{study}: [[surface]]")
+        check_surface(s, des.keys, chan, f"{study}: [[surface]]", sys_metrics)
     lims = tuple(st["limits"]) + tuple(parse_limit(x) for x in limits)
     return StudySpec(case_path, case_raw, model, fixed, des, frozenset(int_keys),
                      tuple(st["surfaces"]), st["name"], chan, lims, st["reference"], src,
-                     seed_key)
+                     seed_key, sys_metrics)
