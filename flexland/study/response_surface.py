@@ -82,6 +82,8 @@ class SurfaceFit:
 
     def equation(self, digits: int = 5) -> str:
         names = [k.split(".")[-1] for k in self.keys]
+        if len(set(names)) < len(names):     # e.g. pad.dynamic_coefficient, adapters.dynamic_...
+            names = list(self.keys)
         terms = []
         for e, a in sorted(self.physical_coefficients().items(), key=lambda t: (sum(t[0]), t[0])):
             mono = "·".join(f"{n}^{p}" if p > 1 else n for n, p in zip(names, e) if p)
