@@ -18,6 +18,8 @@ from flexland.engine.exudyn import runner
 from flexland.engine.exudyn.lander_parts import add_rigid_part
 from flexland.engine.exudyn.sealaunch_channels import channels, wind_vector
 from flexland.engine.exudyn.sealaunch_forces import adapter_law, add_point_contact, pad_law
+from flexland.engine.exudyn.sealaunch_flexible import (add_flexible_sensors, build_flexible,
+                                                        flexible_histories)
 from flexland.engine.exudyn.sealaunch_kernel import contact_wrench, kernel_data
 from flexland.errors import UserInputError
 from flexland.results import Result
@@ -28,8 +30,10 @@ DIVERGENCE_HINT = ("likely cause: simulation.step_s too large for the contact st
 
 
 def build(case: sysdef.SeaLaunchCase, model: str = "rigid"):
-    if model != "rigid":
-        raise UserInputError(f"--model {model!r}: expected 'rigid'")
+    if model not in ("rigid", "flexible"):
+        raise UserInputError(f"--model {model!r}: expected 'rigid' or 'flexible'")
+    if model == "flexible":
+        return build_flexible_model(case)
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     v = case.vehicle
@@ -61,6 +65,20 @@ def build(case: sysdef.SeaLaunchCase, model: str = "rigid"):
         mbs.AddLoad(eii.LoadForceVector(markerNumber=body.markers["cg"], loadVector=list(wind),
                                         bodyFixed=False))
     return sc, mbs, {"body": body, "keep": keep}
+
+
+def build_flexible_model(case):
+    """The vehicle as an FFRF body (sealaunch_flexible), compiled contact kernels per section."""
+    if case.simulation.force_path != "compiled":
+        raise UserInputError(f"key 'simulation.force_path' = {case.simulation.force_path!r}: "
+                             "--model flexible uses 'compiled'")
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
+    keep: list = []
+    base = np.array([0.0, 0.0, sysdef.initial_base_height_m(case)])
+    fv = build_flexible(mbs, ground, case, base, [0.0, 0.0, -case.environment.gravity_m_s2], keep)
+    return sc, mbs, {"flexible": fv, "keep": keep}
 
 
 def add_compiled_contacts(mbs, ground, marker_cg, case, keep: list):
@@ -119,8 +137,36 @@ def configure_solver(settings, case) -> None:
     ti.minimumStepSize = 1e-7
 
 
+def configure_flexible_solver(settings, case) -> None:
+    """As the rigid model, with EigenSparse for the FFRF body's larger system; the FFRF body's
+    numerical Jacobian (~ms) is the cost, so modified Newton keeps an old one while the
+    iteration still contracts by 0.9 (measured: -35 % wall, roll within 2e-5 relative)."""
+    configure_solver(settings, case)
+    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    settings.timeIntegration.newton.modifiedNewtonContractivity = 0.9
+
+
 def build_model(case: sysdef.SeaLaunchCase, model: str = "rigid") -> runner.BuiltModel:
     sc, mbs, handles = build(case, model)
+    meta = {"pad_static_penetration_m": sysdef.static_pad_penetration_m(case),
+            "energy_scale_j": sysdef.vessel_kinetic_energy_scale_j(case)}
+    if model == "flexible":
+        fv = handles["flexible"]
+        fsens = add_flexible_sensors(mbs, fv)
+
+        def read_flexible():
+            h = flexible_histories(mbs, fv, fsens, case.environment.gravity_m_s2)
+            runner.check_finite("vehicle CG position", h["t"], h["cg"], 1e3,
+                                "likely cause: the vehicle left the launcher (contact lost)")
+            return h["t"], channels(case, h["t"], h["cg"], h["vel"], h["omega"], h["rot"],
+                                    energy=h["energy"], body_points=h["points"])
+
+        meta.update({"n_modes": fv.handle.n_modes, "vehicle_mass_kg": fv.mass_kg,
+                     "fixed_frame_frequencies_hz": [float(f) for f in
+                                                    fv.handle.prepared.fixed_frame_frequencies_hz[:6]]})
+        return runner.BuiltModel(sc, mbs, read_flexible, DIVERGENCE_HINT,
+                                 configure=lambda s: configure_flexible_solver(s, case), meta=meta,
+                                 keep=handles["keep"])
     sens = add_sensors(mbs, handles["body"].node)
 
     def read_channels():
@@ -132,8 +178,6 @@ def build_model(case: sysdef.SeaLaunchCase, model: str = "rigid") -> runner.Buil
                             "likely cause: the vehicle left the launcher (contact lost)")
         return t, channels(case, t, pos, vel, om, rot)
 
-    meta = {"pad_static_penetration_m": sysdef.static_pad_penetration_m(case),
-            "energy_scale_j": sysdef.vessel_kinetic_energy_scale_j(case)}
     return runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT,
                              configure=lambda s: configure_solver(s, case), meta=meta,
                              keep=handles["keep"])

@@ -107,9 +107,11 @@ def _normal_dir(kind, q):
     return np.column_stack([0.0 * q[0], 0.0 * q[0], -1.0 + 0.0 * q[0]])
 
 
-def channels(case, t, pos, vel, omega, rot_v, extra_energy=None, body_points=None):
+def channels(case, t, pos, vel, omega, rot_v, energy=None, body_points=None):
     """All channels of a run from the vehicle's CG position/velocity, world angular velocity and
-    rotation matrix (n,3,3). ``extra_energy``: flexible additions {kinetic, strain, damping_w}."""
+    rotation matrix (n,3,3). Flexible vehicle: ``rot_v``/``omega`` of its floating frame (the
+    base section), ``body_points`` the contact points' states and ``energy`` its
+    {kinetic, gravity, strain, damping_w} histories (instead of the rigid-body terms)."""
     motion = case.vessel.motion()
     pose = pose_arrays(motion, t)
     rl, wl, o, _ = pose
@@ -145,16 +147,17 @@ def channels(case, t, pos, vel, omega, rot_v, extra_energy=None, body_points=Non
     g = case.environment.gravity_m_s2
     inertia = np.diag([v_.inertia_xx_kg_m2, v_.inertia_yy_kg_m2, v_.inertia_zz_kg_m2])
     wb = np.einsum("nji,nj->ni", rot_v, omega)
-    kinetic = 0.5 * v_.mass_kg * np.einsum("ni,ni->n", vel, vel) \
-        + 0.5 * np.einsum("ni,ij,nj->n", wb, inertia, wb)
-    potential = v_.mass_kg * g * pos[:, 2] + sum(c["elastic_j"] for c in contacts)
-    potential = potential - (pos - pos[0]) @ wind_vector(case)
+    elastic = sum(c["elastic_j"] for c in contacts) - (pos - pos[0]) @ wind_vector(case)
     power = sum(c["diss_w"] for c in contacts)
-    if extra_energy is not None:
-        kinetic = kinetic + extra_energy["kinetic"]
-        potential = potential + extra_energy["strain"]
-        power = power + extra_energy["damping_w"]
-        ch["energy_strain"] = extra_energy["strain"]
+    if energy is None:
+        kinetic = 0.5 * v_.mass_kg * np.einsum("ni,ni->n", vel, vel) \
+            + 0.5 * np.einsum("ni,ij,nj->n", wb, inertia, wb)
+        potential = v_.mass_kg * g * pos[:, 2] + elastic
+    else:
+        kinetic = energy["kinetic"]
+        potential = energy["gravity"] + energy["strain"] + elastic
+        power = power + energy["damping_w"]
+        ch["energy_strain"] = energy["strain"]
     dissipated = cumtrapz(power, t)
     base = cumtrapz(sum(c["base_w"] for c in contacts), t)
     total = kinetic + potential + dissipated - base
