@@ -104,7 +104,8 @@ def build_flexible(mbs, ground, case, base_origin, gravity, keep: list) -> Flexi
     prep = prepare_flexible_body(body, damping_ratio=case.vehicle.damping_ratio,
                                  output_node_indices=np.unique(np.concatenate(rings)),
                                  interface_names=["end_a", "end_b"])
-    h = add_flexible_body(mbs, prep, position_m=base_origin, gravity_m_s2=gravity, name="vehicle")
+    h = add_flexible_body(mbs, prep, position_m=base_origin, gravity_m_s2=gravity, name="vehicle",
+                          initial_modal_coordinates=gravity_sag(body, prep, gravity))
     cg0, pts, kinds, cpar, motion = kernel_data(case)
     # kernel_data's points are from the Table-2 CG; here from each section's reference point
     cg_h = case.vehicle.cg_height_m()
@@ -133,6 +134,15 @@ def build_flexible(mbs, ground, case, base_origin, gravity, keep: list) -> Flexi
         add_section_contacts(mbs, ground, marker, origin0, np.ascontiguousarray(local), knd,
                              cpar, motion, keep)
     return FlexibleVehicle(h, flexible_energy_operator(body), sections, float(body.mass_kg))
+
+
+def gravity_sag(body, prep, gravity) -> np.ndarray:
+    """Modal coordinates of the static deformation under gravity with the base held (the
+    frame interface): K q = Psi^T M g. Starting there, the vehicle is at rest in equilibrium
+    on the pad as the rigid model is (else the tube would drop ~2 mm axially at t = 0)."""
+    g = np.tile(np.asarray(gravity, float), body.nodes_m.shape[0])
+    f = body.mode_basis.T @ (body.mass_matrix @ g)
+    return np.linalg.solve(prep.invariants.stiffness_reduced, f)
 
 
 def add_section_contacts(mbs, ground, marker, origin0, pts, kinds, cpar, motion, keep):
