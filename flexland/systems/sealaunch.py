@@ -381,7 +381,7 @@ SYSTEM = SystemSpec(
                 "pitching sea-launch vessel (roll drift by contact friction)",
     case_class=SeaLaunchCase,
     models=("rigid", "flexible"),
-    engines={"exudyn": ("rigid", "flexible")},
+    engines={"exudyn": ("rigid", "flexible"), "scipy": ("rigid",)},
     channels=CHANNELS,
     headline=HEADLINE,
     study=STUDY,

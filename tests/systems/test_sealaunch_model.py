@@ -177,3 +177,16 @@ def test_energy_balance_and_step_convergence(run):
     assert np.max(np.abs(res["energy_error"])) < 1e-4 * scale
     _, fine = run(3, **{"simulation.step_s": 1e-3, "simulation.output_step_s": 1e-3})
     assert drift_deg_s(fine) == pytest.approx(drift_deg_s(res), rel=0.01)
+
+
+def test_independent_scipy_model_agrees_with_exudyn():
+    """Quaternion Newton-Euler equations, implicit BDF with error control, numpy laws (engine
+    "scipy") against the exudyn model: same roll, axis orbit and adapter load."""
+    case = load_case("cases/sealaunch_mode3.toml", {"simulation.end_time_s": 1.5,
+                                                    "vessel.ramp_time_s": 1.5})
+    ex = simulate(case)
+    ref = simulate(case, engine="scipy")
+    for name, rel in (("roll", 0.01), ("cg_offset_x", 0.02), ("cg_offset_y", 0.02),
+                      ("adapter_force_max", 0.01)):
+        scale = np.max(np.abs(ex[name]))
+        assert np.max(np.abs(ref[name] - ex[name])) < rel * scale, name
