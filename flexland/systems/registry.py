@@ -12,6 +12,7 @@ SYSTEM_MODULES = (
     "flexland.systems.drop_rig",
     "flexland.systems.rlv_lander",
     "flexland.systems.lslg_gear",
+    "flexland.systems.sealaunch",
 )
 
 
