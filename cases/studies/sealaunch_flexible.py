@@ -55,7 +55,7 @@ def main(argv=None) -> int:
         path = REPO / "cases" / f"sealaunch_mode{mode}.toml"
         base = load_case(path)
         body = reduced_vehicle(base)
-        twin = rigid_equivalent_overrides(body)
+        twin = rigid_equivalent_overrides(body, base)
         doc["equivalent_tube"] = {**twin, "free_free_frequencies_hz":
                                   [float(f) for f in body.free_free_frequencies_hz[:4]]}
         variants = [("rigid_table2", "rigid", {}), ("rigid_tube", "rigid", twin),

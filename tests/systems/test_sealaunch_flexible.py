@@ -30,7 +30,7 @@ def test_rings_and_equivalent_tube(coarse_case):
         assert np.allclose(np.hypot(nodes[:, 0], nodes[:, 1]), part.outer_radius_m, atol=1e-6)
         assert np.all(np.abs(nodes[:, 2] - z) <= 0.5 * part.mesh_size_m + 1e-9)
         assert np.linalg.norm(nodes[:, :2].mean(axis=0)) < 0.1     # spread around the axis
-    twin = rigid_equivalent_overrides(body)
+    twin = rigid_equivalent_overrides(body, case)
     assert twin["vehicle.mass_kg"] == pytest.approx(120000.0, rel=2e-3)   # the part's density
     assert twin["vehicle.cg_from_tip_m"] == pytest.approx(case.vehicle.length_m / 2, rel=1e-3)
 

@@ -54,11 +54,13 @@ def reduced_vehicle(case):
     return truncated_body(body, v.n_modes)
 
 
-def rigid_equivalent_overrides(body) -> dict:
+def rigid_equivalent_overrides(body, case) -> dict:
     """Rigid-model overrides with the part's mass, CG and inertia (the flexible model's
-    rigid reference; the launchpad stays where it is, so l follows the CG)."""
+    rigid reference; the launchpad stays where ``case`` has it, so l follows the CG)."""
     inertia = body.inertia_kg_m2
-    return {"vehicle.mass_kg": float(body.mass_kg),
+    cg_h = float(body.center_of_mass_m[2] - body.nodes_m[:, 2].min())
+    return {"vessel.rotation_centre_to_cg_m": case.pad_height_m() + cg_h,
+            "vehicle.mass_kg": float(body.mass_kg),
             "vehicle.cg_from_tip_m": float(body.nodes_m[:, 2].max() - body.center_of_mass_m[2]),
             "vehicle.inertia_xx_kg_m2": float(inertia[0, 0]),
             "vehicle.inertia_yy_kg_m2": float(inertia[1, 1]),
