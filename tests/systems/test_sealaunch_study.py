@@ -61,3 +61,22 @@ def test_committed_full_study_matches_its_file():
     rows = (RESULTS / "summary.csv").read_text().splitlines()
     assert len(rows) == 1 + 2376
     assert sum(",ok," in r for r in rows) >= 2376 - 5
+
+
+def test_dask_executor_gives_the_local_pool_figures(coarse, tmp_path):
+    import dataclasses
+
+    distributed = pytest.importorskip("distributed")
+    from flexland.study.executors import DaskExecutor
+
+    spec, out, _ = coarse
+    two = dataclasses.replace(spec, design=dataclasses.replace(
+        spec.design, values=spec.design.values[[0, 11]]), surfaces=())
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        res = run_study(two, tmp_path, executor=DaskExecutor(client=client), progress=False,
+                        report=False)
+    assert res.n_ok == 2
+    for i, j in ((0, 0), (1, 11)):
+        assert res.records[i]["metrics"]["roll_drift_deg_s"] == out.records[j]["metrics"]["roll_drift_deg_s"]
