@@ -39,6 +39,7 @@ VARIANTS = {
                     "adapters.dynamic_coefficient": 0.0, "adapters.static_excess": 0.0},
 }
 PAPER_DRIFT = {1: -0.00289, 2: 0.01275, 3: 0.02126}   # Sec. 4.3.1 (reference only)
+INTERFERENCES_M = (1e-3, 3e-3, 5e-3, 10e-3)   # the adapters' assembly interference: not in the paper
 
 
 def summarize(case, res) -> dict:
@@ -79,6 +80,18 @@ def main(argv=None) -> int:
             runs[(mode, name)] = (case, res)
             doc["runs"][f"mode{mode}/{name}"] = summarize(case, res)
             print(f"mode {mode} {name}: " + json.dumps(doc["runs"][f"mode{mode}/{name}"]), flush=True)
+    # sensitivity to the one unknown that sets the orbit: the adapters' preload (interference);
+    # 5 mm matches the paper's mode-3 rate, a labelled calibration shown here, not adopted
+    doc["interference_sweep"] = {}
+    for i_m in INTERFERENCES_M:
+        row = {}
+        for mode in (1, 2, 3):
+            case = load_case(REPO / "cases" / f"sealaunch_mode{mode}.toml",
+                             {"adapters.interference_m": i_m})
+            row[f"mode{mode}"] = summarize(case, simulate(case))["drift_deg_s"]
+        row["preload_n"] = 2855.0 * (i_m * 1e3) ** 1.1
+        doc["interference_sweep"][f"{i_m * 1e3:g} mm"] = row
+        print(f"interference {i_m * 1e3:g} mm: " + json.dumps(row), flush=True)
     doc["wall_time_s"] = time.perf_counter() - t0
     (out / "mechanism.json").write_text(json.dumps(doc, indent=1))
     import matplotlib
