@@ -57,7 +57,9 @@ def test_registry_is_consistent():
             names = spec.family(m.channel) if m.over_family else (m.channel,)
             assert all(n in declared for n in names), (name, m.key)
         for key, metric in spec.limits.items():
-            assert spec.headline_metric(metric).channel in declared, (name, key)
+            m = spec.headline_metric(metric)
+            names = spec.family(m.channel) if m.over_family else (m.channel,)
+            assert all(n in declared for n in names), (name, key)
         for ch in (*spec.roles.values(), *spec.onset_channels, *spec.plot_channels):
             assert ch in declared, (name, ch)
         for cid, cm in spec.causes.items():
