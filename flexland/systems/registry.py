@@ -11,6 +11,7 @@ from flexland.errors import UserInputError
 SYSTEM_MODULES = (
     "flexland.systems.drop_rig",
     "flexland.systems.rlv_lander",
+    "flexland.systems.vrd_lander",
 )
 
 
