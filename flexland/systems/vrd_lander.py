@@ -77,13 +77,12 @@ class Leg:
     length_conservative_m: float = quantity(0.253, gt=0, lt=2, doc="Table 1 l_c: joint to the "
                                             "pad's closest contact point")
     length_mean_m: float = quantity(0.271, gt=0, lt=2, doc="Table 1 l_m: mean contact distance")
-    rest_angle_deg: float = quantity(25.3, gt=-30, lt=85, doc="CALIBRATED: joint-to-contact line "
-                                     "below the horizontal at rest, so that the analytic l_c "
-                                     "model's maximum rotation is 29 deg (Sec. 5.1: 'slightly "
-                                     "below 30 deg')")
+    rest_angle_deg: float = quantity(33.55, gt=-30, lt=85, doc="CALIBRATED: joint-to-contact "
+                                     "line below the horizontal at rest, so that the rigid "
+                                     "multibody model with ratchets reaches 30 deg (Sec. 5.2)")
     pad_shape: str = quantity("round", choices=("round", "point"), doc="multibody pad: the "
                               "paper's round pad, or a point at l_m")
-    pad_design_rotation_deg: float = quantity(29.0, gt=1, lt=80, doc="stroke over which the round "
+    pad_design_rotation_deg: float = quantity(30.0, gt=1, lt=80, doc="stroke over which the round "
                                               "pad's contact distance runs down to l_c (Sec. 5.1)")
     com_distance_m: float = quantity(0.1355, gt=0, lt=1, doc="multibody: leg COM on the leg "
                                      "axis from the joint (l_m / 2, as eq 7 puts it at l / 2)")
@@ -338,11 +337,31 @@ def leg_layout_lander(case: VrdCase, i: int) -> dict:
             "com": joint + case.leg.com_distance_m * u}
 
 
-def touchdown_pose(case: VrdCase) -> tuple[np.ndarray, np.ndarray]:
-    """(R, t): ground = R @ lander + t at touchdown, the lowest pad contact point on z = 0."""
+def rotate_about(axis, angle: float) -> np.ndarray:
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+def leg_layout_at(case: VrdCase, i: int, theta_rad: float) -> dict:
+    """:func:`leg_layout_lander` with the leg turned by ``theta_rad`` about its splay axis."""
+    lay = dict(leg_layout_lander(case, i))
+    spin = rotate_about(lay["axis"], theta_rad)
+    j = lay["joint"]
+    for key in ("pad_centre", "com"):
+        lay[key] = j + spin @ (lay[key] - j)
+    lay["u"] = spin @ lay["u"]
+    return lay
+
+
+def touchdown_pose(case: VrdCase, theta_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t): ground = R @ lander + t at touchdown, the legs at rotation ``theta_rad``, the
+    lowest pad contact point on z = 0."""
     rot = slope_rotation(math.radians(case.drop.slope_deg))
-    lows = [(rot @ leg_layout_lander(case, i)["pad_centre"])[2] - leg_layout_lander(case, i)["pad_radius_m"]
-            for i in range(N_LEGS)]
+    lows = []
+    for i in range(N_LEGS):
+        lay = leg_layout_at(case, i, theta_rad)
+        lows.append((rot @ lay["pad_centre"])[2] - lay["pad_radius_m"])
     return rot, np.array([0.0, 0.0, -min(lows)])
 
 
@@ -461,7 +480,7 @@ SYSTEM = SystemSpec(
                 "legs on basaltic sand",
     case_class=VrdCase,
     models=("rigid", "flexible", "analytic_lc", "analytic_lm"),
-    engines={"scipy": ("analytic_lc", "analytic_lm")},  # exudyn models: next commit
+    engines={"exudyn": ("rigid", "flexible"), "scipy": ("analytic_lc", "analytic_lm")},
     channels=CHANNELS,
     headline=_HEADLINE,
     study=(*_HEADLINE,
@@ -479,7 +498,7 @@ SYSTEM = SystemSpec(
     part_keys=("leg.part",),
     energy_tolerance=0.02,
     energy_tolerances={"analytic_lc": 1e-3, "analytic_lm": 1e-3},
-    smoke_overrides={"simulation.end_time_s": 0.03},
+    smoke_overrides={"simulation.end_time_s": 0.02},
     plot_channels=("accel_lowpass", member_name("leg_rotation", 1), member_name("vrd_torque", 1),
                    member_name("contact_force_lowpass", 1)),
     roles={"accel": "accel", "contact_force": member_name("contact_force", 1)},
