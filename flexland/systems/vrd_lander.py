@@ -199,8 +199,9 @@ class Output:
     lowpass_hz: float = quantity(100.0, gt=1, lt=1e4, doc="cut-off of the *_lowpass channels "
                                  "(zero-phase Gaussian); the paper filters 'slightly', cut-off "
                                  "not stated")
-    topple_tilt_deg: float = quantity(60.0, gt=5, lt=180, doc="a run counts as toppled when the "
-                                      "structure axis tilts this far from the world vertical")
+    topple_tilt_deg: float = quantity(90.0, gt=5, lt=180, doc="a run counts as toppled when the "
+                                      "structure axis tilts this far from the ground normal (a "
+                                      "lander standing on its pads stays within ~ the slope)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -400,6 +401,12 @@ def rest_rotation_rad(case: VrdCase, analytic: bool = False) -> float:
     return th
 
 
+def toppled(result, case: VrdCase) -> bool:
+    """The run toppled: the structure axis tilted beyond ``output.topple_tilt_deg`` from the
+    ground normal at some time."""
+    return bool(np.max(result["slope_tilt"]) > math.radians(case.output.topple_tilt_deg))
+
+
 def gaussian_lowpass(time_s, values, cutoff_hz: float) -> np.ndarray:
     """Zero-phase Gaussian low-pass (-3 dB at ``cutoff_hz``) on a uniform resampling; the
     ``*_lowpass`` channels (the paper shows 'slightly filtered' accelerations and forces)."""
@@ -437,7 +444,11 @@ CHANNELS = (
                 count=N_LEGS, models=_MBS, when="ratchet.enabled"),
     ChannelSpec("structure_height", "m", "structure COM above the ground plane (along its normal)"),
     ChannelSpec("structure_vertical_velocity", "m/s", "structure COM velocity along the world vertical"),
+    ChannelSpec("downhill_displacement", "m", "structure COM displacement down the slope (along "
+                "the ground plane, -x of the ground frame)", models=_MBS),
     ChannelSpec("tilt", "rad", "structure axis from the world vertical", models=_MBS),
+    ChannelSpec("slope_tilt", "rad", "structure axis from the ground normal (topple criterion)",
+                models=_MBS),
     ChannelSpec("yaw_rate", "rad/s", "structure angular velocity about its own axis (Fig. 15)",
                 models=_MBS),
     ChannelSpec("energy_kinetic", "J", "kinetic energy of all bodies"),
@@ -489,7 +500,9 @@ SYSTEM = SystemSpec(
            Metric("final_tilt_deg", "tilt", "Final tilt from the vertical", "deg", reduce="final",
                   scale=RAD2DEG, filterable=False),
            Metric("max_tilt_deg", "tilt", "Largest tilt from the vertical", "deg", scale=RAD2DEG,
-                  filterable=False)),
+                  filterable=False),
+           Metric("max_slope_tilt_deg", "slope_tilt", "Largest tilt from the ground normal", "deg",
+                  scale=RAD2DEG, filterable=False)),
     limits={"peak_accel_g": "peak_accel_g", "max_leg_rotation_deg": "max_leg_rotation_deg",
             "peak_contact_force_n": "peak_contact_force_n"},
     impact_energy_j=impact_energy_j,

@@ -112,8 +112,10 @@ def channels_from_sensors(mbs, case: sysdef.VrdCase, handles, sens):
             _, rmat = runner.sensor_values(mbs, ps["rot"])
             axis = rmat.reshape(-1, 3, 3)[:, :, 2]
             chans["structure_height"] = pos[:, 2]
+            chans["downhill_displacement"] = -(pos[:, 0] - pos[0, 0])
             chans["structure_vertical_velocity"] = vel @ up
             chans["tilt"] = np.arccos(np.clip(axis @ up, -1.0, 1.0))
+            chans["slope_tilt"] = np.arccos(np.clip(axis[:, 2], -1.0, 1.0))
             _, omega = runner.sensor_values(mbs, ps["omega"])
             chans["yaw_rate"] = np.einsum("ij,ij->i", omega, axis)
     dissipated = _cumtrapz(power, t)
