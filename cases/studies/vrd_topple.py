@@ -120,7 +120,7 @@ def main(argv=None) -> int:
     ap.add_argument("--end-time", type=float, default=1.2)
     ap.add_argument("--tol", type=float, default=0.25, help="bisection tolerance [deg] (rigid)")
     ap.add_argument("--flex-tol", type=float, default=1.0, help="bisection tolerance [deg] (flexible)")
-    ap.add_argument("--scan", default="20,30,40,45,50,55,60,65,70,75,80")
+    ap.add_argument("--scan", default="20,30,40,45,50,55,60,65,70,75,79")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

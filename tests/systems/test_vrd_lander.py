@@ -105,3 +105,13 @@ def test_flexible_leg_has_the_rigid_legs_mass_properties(tmp_path):
     f0 = np.array(data["frequencies_hz"])
     f1 = np.array(FlexibleLegFactory(stiff).prepared()["frequencies_hz"])
     np.testing.assert_allclose(f1, 2.0 * f0, rtol=1e-9)
+
+
+def test_topple_criterion_separates_a_gentle_from_a_steep_slope():
+    out = {}
+    for beta in (20.0, 75.0):
+        case = load_case("vrd_incline", {"drop.slope_deg": beta, "simulation.end_time_s": 0.5})
+        res = simulate(case, model="rigid")
+        out[beta] = (sysdef.toppled(res, case), float(np.degrees(res["slope_tilt"][-1])))
+    assert out[20.0][0] is False and out[20.0][1] < 20.0  # settles onto its pads on the slope
+    assert out[75.0][0] is True
