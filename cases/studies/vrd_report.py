@@ -66,6 +66,7 @@ def stroke_figures(res, settle_s: float) -> dict:
             "stroke_contact_force_max_per_leg_n": [float(res[f"contact_force_lowpass_{i}"][w].max()) for i in (1, 2, 3)],
             "max_leg_rotation_deg": [float(np.degrees(res[f"leg_rotation_{i}"].max())) for i in (1, 2, 3)],
             "final_leg_rotation_deg": [float(np.degrees(res[f"leg_rotation_{i}"][-1])) for i in (1, 2, 3)],
+            "min_structure_height_m": float(np.min(res["structure_height"])),
             "max_structure_height_after_stroke_m": float(np.max(res["structure_height"][w.stop:]))
             if w.stop < len(res.time_s) else None}
 
@@ -171,7 +172,9 @@ def write_report(out: Path, doc: dict) -> None:
                            ("raw peak accel [g]", "peak_accel_g")):
             a, b = r["headline"][key], f["headline"][key]
             lines.append(f"| {label} | {a:.3g} | {b:.3g} | {100 * (b - a) / a:+.1f} % |")
-        lines += [f"| wall time [s] | {r['wall_time_s']:.2f} | {f['wall_time_s']:.1f} | x {ratio:.0f} |", "",
+        lines += [f"| lowest structure COM above the sand [m] | {r['min_structure_height_m']:.3f} | "
+                  f"{f['min_structure_height_m']:.3f} | |",
+                  f"| wall time [s] | {r['wall_time_s']:.2f} | {f['wall_time_s']:.1f} | x {ratio:.0f} |", "",
                   doc.get("verdict", ""), ""]
     if inc:
         lines += ["## 1:5 incline (leg 1 upstream)", "",

@@ -209,9 +209,10 @@ class VrdReference:
     """The paper's figures (a reference column, never a result), with their source."""
 
     source: str = quantity(doc="where the numbers come from")
-    peak_accel_g: float | None = quantity(None, gt=0)
+    peak_accel_lowpass_g: float | None = quantity(None, gt=0, doc="the paper's curves are "
+                                                  "'slightly filtered': compared with the low-passed peak")
     max_leg_rotation_deg: float | None = quantity(None, gt=0)
-    peak_contact_force_n: float | None = quantity(None, gt=0)
+    peak_contact_force_lowpass_n: float | None = quantity(None, gt=0, doc="filtered, as above")
     critical_slope_deg: float | None = quantity(None, gt=0)
     note: str = quantity("")
 
