@@ -199,9 +199,20 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(HERE / "vrd_report_results"))
     ap.add_argument("--settle-ms", type=float, default=10.0)
     ap.add_argument("--skip-flexible", action="store_true")
+    ap.add_argument("--from-json", action="store_true",
+                    help="rewrite report.md from the stored comparison.json (no simulation)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.from_json:
+        doc = json.loads((out / "comparison.json").read_text())
+        doc["notes"] = NOTES
+        if "flexible" in doc["flat"]:
+            doc["flat"]["flexible"]["belly_rotation_deg"] = belly_rotation_deg(load_case(CASES / "vrd_flat.toml"))
+            doc["verdict"] = verdict(doc["flat"]["rigid"], doc["flat"]["flexible"])
+        (out / "comparison.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
+        write_report(out, doc)
+        return 0
 
     def log(m):
         print(m, file=sys.stderr, flush=True)
@@ -225,6 +236,7 @@ def main(argv=None) -> int:
            "notes": NOTES}
     if "flexible" in flat:
         r, f = flat["rigid"], flat["flexible"]
+        f["belly_rotation_deg"] = belly_rotation_deg(case)
         doc["flexible_over_rigid_wall_ratio"] = f["wall_time_s"] / r["wall_time_s"]
         doc["verdict"] = verdict(r, f)
     (out / "comparison.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
@@ -233,13 +245,36 @@ def main(argv=None) -> int:
     return 0
 
 
+def belly_rotation_deg(case) -> float:
+    """Leg rotation at which the structure COM reaches the sand surface (round-pad geometry)."""
+    import math
+
+    from scipy.optimize import brentq
+
+    from flexland.systems.vrd_lander import pad_geometry
+
+    g = pad_geometry(case)
+
+    def height(th):
+        return (g["centre_distance_m"] * math.sin(g["axis_rest_angle_rad"] - th) + g["radius_m"]
+                + case.structure.joint_height_m)
+    return math.degrees(brentq(height, 0.0, 1.5))
+
+
 def verdict(r: dict, f: dict) -> str:
     dr = max(f["max_leg_rotation_deg"]) - max(r["max_leg_rotation_deg"])
     da = (f["stroke_accel_g"][1] - r["stroke_accel_g"][1]) / r["stroke_accel_g"][1]
-    return (f"Verdict: the flexible PLA legs change the maximum leg rotation by {dr:+.1f} deg and the "
+    text = (f"Verdict: the flexible PLA legs change the maximum leg rotation by {dr:+.1f} deg and the "
             f"stroke deceleration maximum by {100 * da:+.0f} % relative to rigid legs; "
             + ("the rigid-leg model is adequate for the landing loads" if abs(da) < 0.1 and abs(dr) < 2
                else "leg flexibility matters for this lander (see the notes on the pad chatter)") + ".")
+    if f.get("min_structure_height_m", 1.0) < 0.0 <= r.get("min_structure_height_m", 1.0):
+        text += (f" With flexible legs the structure COM sinks to {f['min_structure_height_m'] * 1e3:.0f} mm, "
+                 "i.e. the structure reaches the sand (no belly contact is modelled): the flexible "
+                 "figures after that instant are not physical (the structure COM is at the sand "
+                 f"surface when the legs have turned {f.get('belly_rotation_deg', float('nan')):.1f} deg), "
+                 "and a PLA leg of this section would need an end stop below that.")
+    return text
 
 
 NOTES = [
@@ -258,6 +293,17 @@ NOTES = [
     "figures are: 5e-5 vs 2.5e-5 s changes them < 1 %).",
     "The eq-11 exponent (not given) is 1 (k_eq in N/mm); the ADAMS damper ramp (0.1 mm) and the "
     "friction transition velocities (0.1 / 1 m/s) are ADAMS defaults, not stated in the paper.",
+    "Flexible PLA legs (fem_meshes/vrd_leg.toml: solid 8 x 12 mm bar, E = 3.5 GPa, 6 CB modes; pad "
+    "and hub masses so that mass, COM and joint inertia equal the rigid leg's): the pad friction "
+    "drags the compliant bar, the pad hops on the sand (stick-slip chatter: contact on ~30 % of the "
+    "first 30 ms), so less energy goes into friction and the legs open further; the chatter also "
+    "breaks the mirror symmetry of the downstream legs on the incline. A quasi-rigid check "
+    "(E x 100) still chatters: the coupling of the pad lever (72 mm) with the bar-tip rotation, "
+    "not the modulus alone, drives it.",
+    "The analytic-vs-multibody differences have the paper's causes (Sec. 5.1): the round pad's "
+    "longer lever at the start, the cubic torque (1.15 N m at rest vs M0 = 1.54 N m of eq 1), the "
+    "ramped (ADAMS) vs linear soil damper, the ratchets; our analytic model's stroke ranges "
+    "(2.87-4.30 g l_c, 2.63-4.01 g l_m, 6.8-9.9 N) fall on the paper's analytic ranges.",
 ]
 
 

@@ -54,11 +54,12 @@ def run_slope(model: str, ratchets: bool, beta: float, end_time: float, extra=No
             "wall_time_s": time.perf_counter() - t0}
 
 
-def critical_slope(model: str, ratchets: bool, scan, tol: float, end_time: float, log) -> dict:
+def critical_slope(model: str, ratchets: bool, scan, tol: float, end_time: float, log,
+                   extra=None) -> dict:
     runs = []
 
     def at(beta):
-        r = run_slope(model, ratchets, beta, end_time)
+        r = run_slope(model, ratchets, beta, end_time, extra)
         runs.append(r)
         log(f"  {model:8s} ratchets={ratchets!s:5s} beta={beta:7.3f} deg: "
             f"{'TOPPLED' if r['toppled'] else 'stable' if r['toppled'] is False else 'FAILED'}"
@@ -91,12 +92,13 @@ def write_report(out: Path, doc: dict) -> None:
              f"Case `{doc['case']}`, drop height 0.45 m, topple = structure axis beyond "
              f"{doc['topple_tilt_deg']:g} deg from the ground normal within {doc['end_time_s']:g} s "
              "after touchdown; bisection to the stated bracket.", "",
-             "| configuration | beta_cr [deg] | bracket [deg] | runs | scan monotonic | paper (reference) |",
-             "|---|---|---|---|---|---|"]
+             "| configuration | overrides | beta_cr [deg] | bracket [deg] | runs | scan monotonic | paper (reference) |",
+             "|---|---|---|---|---|---|---|"]
     for name, r in doc["configurations"].items():
         b = f"{r['beta_cr_deg']:.2f}" if r["beta_cr_deg"] is not None else "not reached"
         br = f"{r['bracket_deg'][0]:.2f} – {r['bracket_deg'][1]:.2f}" if r["bracket_deg"] else "–"
-        lines.append(f"| {name} | {b} | {br} | {len(r['runs'])} | {'yes' if r['monotonic_scan'] else 'NO'} "
+        ov = ", ".join(f"{k} = {v}" for k, v in r.get("overrides", {}).items()) or "–"
+        lines.append(f"| {name} | {ov} | {b} | {br} | {len(r['runs'])} | {'yes' if r['monotonic_scan'] else 'NO'} "
                      f"| {PAPER_BETA_CR_DEG:g} (ADAMS, with ratchets) |")
     lines += ["", "Reference column: seed 001 Sec. 4.2 (the paper's value, never a result).", "",
               "## Runs", "", "| configuration | slope [deg] | outcome | max tilt [deg] | topple at [s] | "
@@ -121,31 +123,42 @@ def main(argv=None) -> int:
     ap.add_argument("--tol", type=float, default=0.25, help="bisection tolerance [deg] (rigid)")
     ap.add_argument("--flex-tol", type=float, default=1.0, help="bisection tolerance [deg] (flexible)")
     ap.add_argument("--scan", default="20,30,40,45,50,55,60,65,70,75,79")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="extra case override for a sensitivity run (needs --tag)")
+    ap.add_argument("--tag", default="", help="suffix of the configuration names of this run")
     args = ap.parse_args(argv)
+    from flexland.schema import parse_override
+
+    extra = dict(parse_override(t) for t in args.sets)
+    if extra and not args.tag:
+        ap.error("--set needs --tag (the configurations are stored under new names)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "topple.json"
     doc = json.loads(path.read_text()) if path.is_file() else {}
     doc.update({"case": CASE.name, "end_time_s": args.end_time,
                 "topple_tilt_deg": load_case(CASE).output.topple_tilt_deg,
-                "paper_beta_cr_deg": PAPER_BETA_CR_DEG, "command": "python cases/studies/vrd_topple.py "
-                + " ".join(argv if argv is not None else sys.argv[1:])})
+                "paper_beta_cr_deg": PAPER_BETA_CR_DEG})
     doc.setdefault("configurations", {})
+    command = "python cases/studies/vrd_topple.py " + " ".join(argv if argv is not None else sys.argv[1:])
 
     def log(msg):
         print(msg, file=sys.stderr, flush=True)
 
     scan = [float(s) for s in args.scan.split(",")]
-    for name in args.configs.split(","):
-        model, ratchets = CONFIGS[name]
+    for base in args.configs.split(","):
+        model, ratchets = CONFIGS[base]
+        name = base + args.tag
         log(f"[topple] {name}")
         if model == "flexible":  # start from the rigid bracket of the same ratchet setting
-            rigid = doc["configurations"].get("rigid" if ratchets else "rigid_no_ratchet", {})
+            rigid = doc["configurations"].get(("rigid" if ratchets else "rigid_no_ratchet") + args.tag, {})
             b = rigid.get("beta_cr_deg")
             local = [math.floor(b) + k for k in (-6.0, -3.0, 0.0, 3.0, 6.0)] if b else scan
-            res = critical_slope(model, ratchets, local, args.flex_tol, args.end_time, log)
+            res = critical_slope(model, ratchets, local, args.flex_tol, args.end_time, log, extra)
         else:
-            res = critical_slope(model, ratchets, scan, args.tol, args.end_time, log)
+            res = critical_slope(model, ratchets, scan, args.tol, args.end_time, log, extra)
+        res["overrides"] = extra
+        res["command"] = command
         doc["configurations"][name] = res
         path.write_text(json.dumps(doc, indent=2) + "\n")
         write_report(out, doc)
