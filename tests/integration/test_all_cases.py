@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from flexland.api import impact_energy_j, load_case, simulate
+from flexland.api import impact_energy_j, load_case, simulate, system_of
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
@@ -17,12 +17,14 @@ TOML_CASES = sorted(p.name for p in (REPO / "cases").glob("*.toml"))
 @pytest.mark.parametrize("name", TOML_CASES)
 def test_case_smoke_runs(name):
     case = load_case(REPO / "cases" / name, {"simulation.end_time_s": 0.02})
+    spec = system_of(case)
     res = simulate(case, model="rigid")
     assert res.time_s[-1] == pytest.approx(0.02, abs=2e-4)
-    for ch in ("accel", "strut_force", "stroke", "ground_force"):
+    for ch in spec.expected_channels("rigid", case):
         assert np.all(np.isfinite(res[ch])), ch
-    # the buffer is being compressed and the footpad loaded right after touchdown
-    assert res["stroke"][-1] > 0 and res["ground_force"].max() > 0
+    # the system's touchdown channels rise right after touchdown (buffer stroke, contact force)
+    for ch in spec.onset_channels:
+        assert res[ch].max() > 0, ch
     assert impact_energy_j(case) > 0
 
 
