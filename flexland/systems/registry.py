@@ -13,6 +13,7 @@ SYSTEM_MODULES = (
     "flexland.systems.rlv_lander",
     "flexland.systems.lslg_gear",
     "flexland.systems.sealaunch",
+    "flexland.systems.vrd_lander",
 )
 
 
