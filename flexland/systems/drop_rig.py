@@ -77,9 +77,6 @@ class DropRigCase:
             return "missing key 'buffer'"
         if self.ground is None:
             return "missing key 'ground'"
-        if self.simulation.output_step_s < self.simulation.step_s:
-            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
-                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
         return None
 
 

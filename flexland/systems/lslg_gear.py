@@ -243,9 +243,6 @@ class LslgCase:
         if self.landing.airframe_mass_kg() <= 0:
             return (f"key 'landing.landing_weight_kg' = {self.landing.landing_weight_kg!r}: expected > "
                     f"2 x landing.gear_mass_allowance_kg ({self.landing.gear_mass_allowance_kg!r})")
-        if self.simulation.output_step_s < self.simulation.step_s:
-            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
-                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
         if self.lever.mass_model == "tube" and not self.leg.part:
             return "key 'leg.part' is empty: expected a tube part file when lever.mass_model = 'tube'"
         return None

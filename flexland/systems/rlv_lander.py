@@ -177,9 +177,6 @@ class LanderCase:
         if self.body_mass_kg() <= 0:
             return (f"key 'vehicle.total_mass_kg' = {self.vehicle.total_mass_kg!r}: expected > "
                     f"the four legs' mass ({N_LEGS * self.leg.leg_mass_kg():g} kg)")
-        if self.simulation.output_step_s < self.simulation.step_s:
-            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
-                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
         if self.sea.enabled and self.simulation.end_time_s > 5.0:
             return (f"key 'simulation.end_time_s' = {self.simulation.end_time_s!r}: expected <= 5 "
                     "with sea.enabled (the deck is a polynomial fit over the run)")

@@ -224,9 +224,6 @@ class SeaLaunchCase:
         for key in ("vehicle", "adapters", "pad"):
             if getattr(self, key) is None:
                 return f"missing key '{key}'"
-        if self.simulation.output_step_s < self.simulation.step_s:
-            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
-                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
         top = max(self.adapters.levels_m)
         if top >= self.vehicle.length_m or min(self.adapters.levels_m) <= 0:
             return (f"key 'adapters.levels_m' = {list(self.adapters.levels_m)!r}: expected "

@@ -125,6 +125,15 @@ class Simulation:
     force_path: str = quantity("symbolic", choices=("symbolic", "python"),
                                doc="user-function path: compiled symbolic or Python reference")
 
+    def validate(self) -> str | None:
+        if self.output_step_s < self.step_s:
+            return (f"key 'simulation.output_step_s' = {self.output_step_s!r}: "
+                    f"expected >= simulation.step_s ({self.step_s!r})")
+        if self.end_time_s < self.step_s:
+            return (f"key 'simulation.end_time_s' = {self.end_time_s!r}: "
+                    f"expected >= simulation.step_s ({self.step_s!r}), at least one step")
+        return None
+
 
 # --- how the catalog's buffer and ground causes extend a system with these sections ----------
 def _orifice_overrides(case, values: dict) -> dict:

@@ -248,9 +248,6 @@ class VrdCase:
     source_dir: str = quantity("", doc="set by the loader: directory of the case file")
 
     def validate(self) -> str | None:
-        if self.simulation.output_step_s < self.simulation.step_s:
-            return (f"key 'simulation.output_step_s' = {self.simulation.output_step_s!r}: "
-                    f"expected >= simulation.step_s ({self.simulation.step_s!r})")
         try:
             pad = pad_geometry(self)
         except ValueError as exc:
