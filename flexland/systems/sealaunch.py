@@ -25,7 +25,7 @@ angle a launcher-mounted sensor sees, Fig. 2), the twist part of R_L^T R_V.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
