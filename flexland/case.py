@@ -93,7 +93,30 @@ def _resolve_extends(raw: dict, where: str, base_dir: Path, chain: tuple[Path, .
                              "expected a chain that ends in a file without 'extends'")
     parent = _resolve_extends(read_toml(parent_path), str(parent_path), parent_path.parent,
                               (*chain, parent_path), shown_from)
-    return merge_tables(parent, child)
+    system = child.get("system", parent.get("system"))
+    return merge_tables(_rebase_part_paths(parent, system, parent_path.parent, base_dir), child)
+
+
+def _rebase_part_paths(raw: dict, system: Any, from_dir: Path, to_dir: Path) -> dict:
+    """``raw`` (a parent case read in ``from_dir``) with the relative part-file paths its
+    system declares (``SystemSpec.part_keys``) rewritten to resolve from ``to_dir``, the
+    directory of the file that extends it: a path means what it says in the file that says it."""
+    if not isinstance(system, str) or from_dir.resolve() == to_dir.resolve():
+        return raw
+    try:
+        keys = get_system(system, "<case>").part_keys
+    except UserInputError:          # an unknown system is reported once the case is built
+        return raw
+    out = copy.deepcopy(raw)
+    for key in keys:
+        *heads, last = key.split(".")
+        table = out
+        for head in heads:
+            table = table.get(head) if isinstance(table, dict) else None
+        value = table.get(last) if isinstance(table, dict) else None
+        if isinstance(value, str) and value and not Path(value).is_absolute():
+            table[last] = os.path.relpath(from_dir.resolve() / value, to_dir.resolve())
+    return out
 
 
 def resolve_case_raw(source: str | Path | dict) -> tuple[dict, str, Path]:
@@ -101,9 +124,9 @@ def resolve_case_raw(source: str | Path | dict) -> tuple[dict, str, Path]:
 
     ``raw`` is the case table with its ``extends`` chain merged in (:func:`merge_tables`) and
     no ``extends`` key; ``where`` names the source in messages; ``base_dir`` is the directory
-    of the case file (the working directory for a dict), from which its relative paths --
-    ``extends`` and any part-file paths, including those inherited from a parent --
-    resolve. A parent's ``extends`` resolves from the parent's own directory.
+    of the case file (the working directory for a dict), from which its relative paths
+    resolve. A parent's ``extends`` and the part-file paths a parent sets resolve from the
+    parent's own directory (they are rebased onto ``base_dir`` when merged).
     """
     if isinstance(source, dict):
         where, base_dir, chain = "<case>", Path.cwd(), ()

@@ -80,6 +80,22 @@ def test_three_level_chain_and_subdirectories(tmp_path):
     assert case.source_dir == str((tmp_path / "deep").resolve())
 
 
+def test_parent_part_path_resolves_from_the_parent(tmp_path):
+    """A relative part path set in a parent means what it says there, wherever the child is;
+    one the child sets itself still resolves from the child's folder."""
+    part = (REPO / "fem_meshes" / "rig_strut.toml").resolve()
+    child = _write(tmp_path / "deep" / "c.toml",
+                   f'extends = "{REPO / "cases" / "drop_rig.toml"}"\n[carriage]\nmass_kg = 1000.0\n')
+    case = load_case(child)
+    assert (Path(case.source_dir) / case.structure.part).resolve() == part
+    own = _write(tmp_path / "deep" / "own.toml", f'extends = "{REPO / "cases" / "drop_rig.toml"}"\n'
+                 '[structure]\npart = "my_part.toml"\n')
+    assert load_case(own).structure.part == "my_part.toml"
+    # the same folder: the path text is unchanged
+    sibling = load_case(REPO / "cases" / "rlv_1_2_1.toml")
+    assert sibling.leg.strut_part == load_case(REPO / "cases" / "rlv_all_legs.toml").leg.strut_part
+
+
 def test_extends_by_case_name(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)               # a case name resolves like resolve_case_path
     c = _write(tmp_path / "c.toml", 'extends = "rlv_all_legs"\nname = "c"\n[touchdown]\nvertical_velocity_m_s = 1.5\n')
