@@ -9,7 +9,8 @@ from flexland.analysis import convergence, report
 from flexland.analysis.runs import as_case, simulate
 from flexland.case import write_resolved_case
 from flexland.errors import UserInputError
-from flexland.results import check_output_dir
+from flexland.analysis.metrics import summarize
+from flexland.results import check_output_dir, energy_warning
 from flexland.systems.registry import system_of
 from flexland.systems.spec import get_dotted
 
@@ -51,6 +52,15 @@ def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid
     if "rigid" in timing and "flexible" in timing and timing["rigid"]:
         extra["flexible_over_rigid_wall_ratio"] = timing["flexible"] / timing["rigid"]
     extra["system"] = spec.name
+    extra["energy_relative_error"] = {}
+    warnings = []
+    for model, res in results.items():
+        energy = summarize(res, spec, case).get("energy")
+        extra["energy_relative_error"][model] = (energy or {}).get("relative_error")
+        w = energy_warning(energy, spec.energy_tolerance_for(model))
+        if w:
+            warnings.append(f"{model} model: {w}")
+    extra["warnings"] = warnings
     doc = report.build_comparison(case.name, metrics, ref, spec, extra)
     sections = list(extra_sections)
     if lowpass_hz:
@@ -79,6 +89,7 @@ def compare_case(case_or_path, out_dir: str | Path, overrides=(), models=("rigid
         if why:
             sections.insert(0, "## Why (mechanism, from the time histories)\n\n" + "\n".join(why))
     notes = [f"{m}: wall time {t:.2f} s" for m, t in timing.items()]
+    notes += [f"WARNING {w}" for w in warnings]
     notes += [n for r in results.values() for n in r.meta.get("report_notes", ())]
     if ref and ref.get("note"):
         notes.append(ref["note"])

@@ -51,5 +51,7 @@ def main(args) -> int:
         print(f"{doc['case']} {name}: " + ", ".join(
             f"{x.label.lower()} {m[x.key] * x.display_scale:.4g} {x.shown_unit}"
             for x in spec.headline if x.in_table))
+    vars(args).setdefault("_warnings", []).extend(
+        f"{doc['case']} {w}" for w in doc.get("warnings", ()))
     print(f"wrote {args.out}/report.md, comparison.json, comparison.png")
     return 0

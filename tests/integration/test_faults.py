@@ -149,3 +149,19 @@ def test_part_names_never_leave_the_cache_folder(tmp_path):
     for name in ("../x", "/abs/x", "..", ".hidden", "a/b\\c"):
         npz, js = cache.cache_paths(replace(part, name=name), "0" * 64, tmp_path)
         assert npz.parent == tmp_path and js.parent == tmp_path and not npz.name.startswith(".")
+
+
+def test_compare_warns_on_an_energy_error_beyond_tolerance(tmp_path, capsys):
+    """compare checks each model's energy balance like run does: the warning is in
+    comparison.json, the report and stderr, and --strict turns it into exit 4."""
+    coarse = ["--set", "simulation.step_s=1e-2", "--set", "simulation.output_step_s=1e-2", *QUICK]
+    args = ["compare", CASE, "--models", "rigid", "--lowpass-hz", "0", *coarse]
+    assert cli([*args, "--out", str(tmp_path / "a"), "--strict"]) == 4
+    doc = json.loads((tmp_path / "a" / "comparison.json").read_text())
+    assert doc["energy_relative_error"]["rigid"] > 0.05 and len(doc["warnings"]) == 1
+    assert "energy-balance error" in (tmp_path / "a" / "report.md").read_text()
+    assert "flexland: warning:" in capsys.readouterr().err
+    assert cli(["compare", CASE, "--models", "rigid", "--lowpass-hz", "0", *QUICK,
+                "--out", str(tmp_path / "b")]) == 0
+    fine = json.loads((tmp_path / "b" / "comparison.json").read_text())
+    assert fine["warnings"] == [] and fine["energy_relative_error"]["rigid"] < 0.01
