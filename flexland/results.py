@@ -218,9 +218,14 @@ def energy_warning(energy: dict | None, tolerance: float) -> str | None:
     rel = (energy or {}).get("relative_error")
     if rel is None or not rel > tolerance:
         return None
+    ratio = (energy or {}).get("output_step_over_step") or 1.0
+    check = ("simulation.step_s" if ratio < 1.5 else
+             f"simulation.step_s; the dissipated energy is integrated on the output samples, "
+             f"{ratio:.3g} solver steps apart: set simulation.output_step_s = step_s to tell "
+             "sampling error from solver error")
     return (f"energy-balance error {100 * rel:.3g} % of the impact energy exceeds the system's "
             f"tolerance {100 * tolerance:.3g} %: do not trust this result before a step-size "
-            "check (simulation.step_s)")
+            f"check ({check})")
 
 
 class OutputFolder:

@@ -119,4 +119,9 @@ def summarize(result: Result, spec, case) -> dict:
         err = float(np.max(np.abs(result.channels[ENERGY_ERROR])))
         out["energy"] = {"impact_energy_j": scale, "max_abs_error_j": err,
                          "relative_error": err / scale if scale > 0 else None}
+        sim = getattr(case, "simulation", None)
+        if sim is not None and getattr(sim, "step_s", 0) > 0:
+            # dissipation is integrated on the output samples: an output step coarser than
+            # the solver step adds its trapezoid error to the balance
+            out["energy"]["output_step_over_step"] = float(sim.output_step_s / sim.step_s)
     return out

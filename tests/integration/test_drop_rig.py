@@ -92,3 +92,21 @@ def test_divergence_reports_time_and_cause(repo):
         simulate(case)
     msg = str(exc.value)
     assert "t = " in msg and "likely cause" in msg and "\n" not in msg
+
+
+def test_energy_error_is_output_sampling_not_the_solver(repo):
+    """The balance's dissipation is a trapezoid on the output samples: with the output step
+    equal to a fine solver step the balance closes (< 0.01 %); with the same solver step and
+    a 50x coarser output it does not, and the warning names the output step as the cause."""
+    from flexland.results import energy_warning
+
+    def run(step, out):
+        case = load_case(repo / "cases/drop_rig.toml", {"simulation.step_s": step,
+                                                         "simulation.output_step_s": out,
+                                                         "simulation.end_time_s": 0.2})
+        return summarize(simulate(case), SYSTEM, case)["energy"]
+
+    fine, coarse = run(2e-6, 2e-6), run(2e-6, 1e-4)
+    assert fine["relative_error"] < 1e-4 < 5e-3 < coarse["relative_error"]
+    assert "output_step_s" in energy_warning(coarse, 5e-3)
+    assert energy_warning(fine, 5e-3) is None
