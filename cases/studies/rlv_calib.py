@@ -152,10 +152,13 @@ def evaluate(name, values: dict, extra: dict | None = None, model: str = "rigid"
 # --- bounded fit in knob space (log for log knobs) with a Gauss-Newton covariance --------
 
 def fit(conditions, knobs, fixed: dict, extra: dict | None = None, max_nfev: int = 8,
-        progress: bool = True) -> dict:
+        progress: bool = True, ratio: dict | None = None, start: dict | None = None) -> dict:
     """Fit ``knobs`` (names) to the test peaks of ``conditions`` (relative errors stacked);
     ``fixed`` holds the other knob values. Covariance s^2 (J^T J)^-1 in knob units (the
-    fitting coordinate u: ln v for log knobs), s^2 = SSR / (n_res - n_par)."""
+    fitting coordinate u: ln v for log knobs), s^2 = SSR / (n_res - n_par). ``ratio``
+    ({condition: {channel: factor}}) multiplies the model's peaks (the multi-fidelity
+    correction: flexible / rigid at a reference point); ``start``: initial knob values."""
+    ratio = ratio or {}
     ks = [KNOBS[n] for n in knobs]
     refs = {c: reference_values(c) for c in conditions}
     count = {"n": 0}
@@ -170,7 +173,8 @@ def fit(conditions, knobs, fixed: dict, extra: dict | None = None, max_nfev: int
             count["n"] += 1
             try:
                 m = evaluate(c, vals, extra)
-                out += [(m[k] - refs[c][k]) / refs[c][k] for k in CHANNELS]
+                f = ratio.get(c, {})
+                out += [(m[k] * f.get(k, 1.0) - refs[c][k]) / refs[c][k] for k in CHANNELS]
             except SimulationDiverged:
                 out += [10.0] * len(CHANNELS)
         if progress:
@@ -181,7 +185,8 @@ def fit(conditions, knobs, fixed: dict, extra: dict | None = None, max_nfev: int
 
     lo = np.array([k.to_u(k.lower) for k in ks])
     hi = np.array([k.to_u(k.upper) for k in ks])
-    x0 = np.clip([k.to_u(fixed.get(k.name, k.base)) for k in ks], lo + 1e-9, hi - 1e-9)
+    start = {**fixed, **(start or {})}
+    x0 = np.clip([k.to_u(start.get(k.name, _case_value(conditions, k))) for k in ks], lo + 1e-9, hi - 1e-9)
     span = hi - lo
     sol = least_squares(fun, x0, bounds=(lo, hi), diff_step=0.02 * span / np.maximum(np.abs(x0), 1e-12),
                         x_scale=span, max_nfev=max_nfev, xtol=1e-4, ftol=1e-6)
@@ -198,27 +203,43 @@ def fit(conditions, knobs, fixed: dict, extra: dict | None = None, max_nfev: int
             "n_simulations": count["n"], "singular_values": np.linalg.svd(jac, compute_uv=False).tolist()}
 
 
+def _case_value(conditions, knob):
+    """A knob's value in the first condition it acts on (its case value; rig: 3 deg / 20 mm)."""
+    if knob.name in RIG_KNOBS or knob.name == SENSOR_KNOB:
+        return knob.base
+    case = load_case(CASES[conditions[0]])
+    obj = case
+    for part in knob.case_keys()[0][0].split("."):
+        obj = getattr(obj, part)
+    return float(obj)
+
+
 def predict(name, fitted: dict, extra: dict | None = None, model: str = "rigid", z: float = 1.96,
-            gradients: bool = True) -> dict:
+            gradients: bool = True, ratio: dict | None = None, center: dict | None = None) -> dict:
     """Held-out peaks with a linearised ~95 % interval: var = g cov g^T + s^2 y^2 (g by
-    forward differences of 0.02 of each knob's bound span, same model)."""
+    forward differences of 0.02 of each knob's bound span, same model). ``ratio`` multiplies
+    the peaks ({channel: factor}); ``center`` replaces the predicted values (e.g. a flexible
+    run at the fitted point) keeping this interval's half-width."""
     ks = [KNOBS[n] for n in fitted["knobs"]]
     vals = fitted["values"]
-    pred = evaluate(name, vals, extra, model)
+    f = ratio or {}
+    pred = {c: v * f.get(c, 1.0) for c, v in evaluate(name, vals, extra, model).items()}
     ref = reference_values(name)
     grads = np.zeros((len(CHANNELS), len(ks)))
     if gradients:
         for j, k in enumerate(ks):
             du = 0.02 * (k.to_u(k.upper) - k.to_u(k.lower))
             u = fitted["u"][j] + (du if fitted["u"][j] + du <= k.to_u(k.upper) else -du)
-            moved = evaluate(name, {**vals, k.name: k.from_u(u)}, extra, model)
+            moved = {c: v * f.get(c, 1.0) for c, v in
+                     evaluate(name, {**vals, k.name: k.from_u(u)}, extra, model).items()}
             grads[:, j] = [(moved[c] - pred[c]) / (u - fitted["u"][j]) for c in CHANNELS]
     cov = np.asarray(fitted["covariance_u"])
     out = {}
     for i, c in enumerate(CHANNELS):
         var = float(grads[i] @ cov @ grads[i]) + fitted["residual_variance"] * pred[c] ** 2
         half = z * np.sqrt(var)
-        out[c] = {"predicted": pred[c], "lower": pred[c] - half, "upper": pred[c] + half,
-                  "reference": ref[c], "relative_error": (pred[c] - ref[c]) / ref[c],
-                  "reference_inside": bool(pred[c] - half <= ref[c] <= pred[c] + half)}
+        y = (center or pred)[c]
+        out[c] = {"predicted": y, "lower": y - half, "upper": y + half,
+                  "reference": ref[c], "relative_error": (y - ref[c]) / ref[c],
+                  "reference_inside": bool(y - half <= ref[c] <= y + half)}
     return out

@@ -28,12 +28,15 @@ import os
 import time
 from pathlib import Path
 
+import sys
+
 import numpy as np
 
 from flexland.analysis.calibration import Parameter, leave_one_out
 from flexland.case import load_case
 from flexland.systems import rlv_lander as sysdef
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # sibling study modules
 REPO = Path(__file__).resolve().parents[2]
 CASES = [REPO / "cases" / f"{n}.toml" for n in ("rlv_all_legs", "rlv_1_2_1", "rlv_2_2")]
 PARAMETERS = [
@@ -50,6 +53,15 @@ PAPER_FLEX_ERR = {"rlv_all_legs": {"peak_accel_g": 5.15, "peak_strut_force_n": 1
                   "rlv_2_2": {"peak_accel_g": 6.8, "peak_strut_force_n": 3.1, "max_stroke_m": 4.9}}
 LABEL = {"peak_accel_g": "accel", "peak_strut_force_n": "strut 1", "max_stroke_m": "stroke 1"}
 SHOW = {"peak_accel_g": (1.0, "g", 3), "peak_strut_force_n": (1e-5, "1e5 N", 4), "max_stroke_m": (1e3, "mm", 1)}
+
+
+# --set: named physical sets of cases/studies/rlv_calib.py knobs (see rlv_loo_named.py)
+NAMED_SETS = {
+    # orifice (damping peak), precharge (air spring, settled stroke), Table 1's pitch at
+    # touchdown with the group step held (the resting tilt that loads the first legs)
+    "orifice_precharge_tilt": ("buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa",
+                               "rig.pitch_deg"),
+}
 
 
 def markdown(doc) -> str:
@@ -151,8 +163,21 @@ def main(argv=None) -> int:
                          "3 deg tilt with a compensating floor leaving 20 mm steps (tilt)")
     ap.add_argument("--fit-pitch", action="store_true",
                     help="with --reading tilt: also fit the touchdown pitch (shims fixed)")
+    ap.add_argument("--set", choices=sorted(NAMED_SETS), default=None,
+                    help="fit a named physical set (cases/studies/rlv_calib.py knobs, tilt reading; "
+                         "chosen from cases/studies/results/rlv_loo_sensitivity) instead")
+    ap.add_argument("--flexible-predict", action="store_true",
+                    help="with --set: also predict each held-out condition with the flexible model "
+                         "at the rigid-fitted point (multi-fidelity; one flexible run per prediction)")
+    ap.add_argument("--jacobian", default=None, help="with --set: sensitivity.json giving the "
+                    "reference-point Jacobian (default: cases/studies/results/rlv_loo_sensitivity)")
+    ap.add_argument("--workers", type=int, default=3, help="with --flexible-predict: parallel flexible runs")
     ap.add_argument("--out", default="cases/studies/results/rlv_loo")
     args = ap.parse_args(argv)
+    if args.set:
+        import rlv_loo_named
+
+        return rlv_loo_named.run(args, NAMED_SETS[args.set], PAPER_FLEX_ERR)
     overrides = {"simulation.end_time_s": 0.02} if args.smoke else {}
     budget = 8 if args.smoke else args.max_simulations
     t0 = time.time()
