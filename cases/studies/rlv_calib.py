@@ -1,8 +1,8 @@
-"""Seed 000 lander: named physical parameters ("knobs") of the drop-test conditions, the
-condition builder, and a small bounded Gauss-Newton fit with covariance (issue 14 item 5).
+"""Seed 000 lander: named physical parameters ("knobs") of the drop-test conditions and the
+condition builder (issue 14 item 5).
 
 Used by ``rlv_loo_sensitivity.py`` (Jacobian of the 9 Table-2 channels) and ``rlv_loo.py
---set``. A knob is one physical quantity: it may set several tied case keys (pitch and roll
+--set`` (``rlv_loo_named.py``: the fit and predictions). A knob is one physical quantity: it may set several tied case keys (pitch and roll
 inertia of the axisymmetric body), the test rig (Table 1's pitch and the floor shims that
 leave ``group_step`` between touchdown groups: one pair of values for both asymmetric forms),
 or the sensor chain (the low-pass of the accelerometer and strain-gauge channels). No knob is
@@ -14,18 +14,15 @@ falls ``rig.group_step_m`` before the next.
 """
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from flexland.analysis.calibration import reference_of
 from flexland.analysis.report import model_metrics
 from flexland.analysis.runs import simulate
 from flexland.case import load_case
-from flexland.errors import SimulationDiverged
 from flexland.systems import rlv_lander as sysdef
 
 REPO = Path(__file__).resolve().parents[2]
@@ -147,99 +144,3 @@ def channel_values(result, values: dict) -> dict:
 
 def evaluate(name, values: dict, extra: dict | None = None, model: str = "rigid") -> dict:
     return channel_values(run_condition(name, values, extra, model), values)
-
-
-# --- bounded fit in knob space (log for log knobs) with a Gauss-Newton covariance --------
-
-def fit(conditions, knobs, fixed: dict, extra: dict | None = None, max_nfev: int = 8,
-        progress: bool = True, ratio: dict | None = None, start: dict | None = None) -> dict:
-    """Fit ``knobs`` (names) to the test peaks of ``conditions`` (relative errors stacked);
-    ``fixed`` holds the other knob values. Covariance s^2 (J^T J)^-1 in knob units (the
-    fitting coordinate u: ln v for log knobs), s^2 = SSR / (n_res - n_par). ``ratio``
-    ({condition: {channel: factor}}) multiplies the model's peaks (the multi-fidelity
-    correction: flexible / rigid at a reference point); ``start``: initial knob values."""
-    ratio = ratio or {}
-    ks = [KNOBS[n] for n in knobs]
-    refs = {c: reference_values(c) for c in conditions}
-    count = {"n": 0}
-
-    def values_of(u):
-        return {**fixed, **{k.name: k.from_u(x) for k, x in zip(ks, u)}}
-
-    def fun(u):
-        vals = values_of(u)
-        out = []
-        for c in conditions:
-            count["n"] += 1
-            try:
-                m = evaluate(c, vals, extra)
-                f = ratio.get(c, {})
-                out += [(m[k] * f.get(k, 1.0) - refs[c][k]) / refs[c][k] for k in CHANNELS]
-            except SimulationDiverged:
-                out += [10.0] * len(CHANNELS)
-        if progress:
-            print(f"[fit] #{count['n']}: rms {np.sqrt(np.mean(np.square(out))) * 100:.2f} % "
-                  + ", ".join(f"{n.split('.')[-1]}={vals[n]:.4g}" for n in knobs),
-                  file=sys.stderr, flush=True)
-        return np.array(out)
-
-    lo = np.array([k.to_u(k.lower) for k in ks])
-    hi = np.array([k.to_u(k.upper) for k in ks])
-    start = {**fixed, **(start or {})}
-    x0 = np.clip([k.to_u(start.get(k.name, _case_value(conditions, k))) for k in ks], lo + 1e-9, hi - 1e-9)
-    span = hi - lo
-    sol = least_squares(fun, x0, bounds=(lo, hi), diff_step=0.02 * span / np.maximum(np.abs(x0), 1e-12),
-                        x_scale=span, max_nfev=max_nfev, xtol=1e-4, ftol=1e-6)
-    n_res, n_par = sol.fun.size, len(ks)
-    dof = n_res - n_par
-    s2 = float(sol.fun @ sol.fun) / max(dof, 1)
-    jac = np.asarray(sol.jac)
-    cov = s2 * np.linalg.pinv(jac.T @ jac)
-    vals = values_of(sol.x)
-    at_bound = [bool(x - a < 1e-3 * s or b - x < 1e-3 * s) for x, a, b, s in zip(sol.x, lo, hi, span)]
-    return {"knobs": list(knobs), "values": vals, "u": sol.x.tolist(), "covariance_u": cov.tolist(),
-            "sigma_u": np.sqrt(np.diag(cov)).tolist(), "residual_variance": s2,
-            "degrees_of_freedom": dof, "residuals": sol.fun.tolist(), "at_bound": at_bound,
-            "n_simulations": count["n"], "singular_values": np.linalg.svd(jac, compute_uv=False).tolist()}
-
-
-def _case_value(conditions, knob):
-    """A knob's value in the first condition it acts on (its case value; rig: 3 deg / 20 mm)."""
-    if knob.name in RIG_KNOBS or knob.name == SENSOR_KNOB:
-        return knob.base
-    case = load_case(CASES[conditions[0]])
-    obj = case
-    for part in knob.case_keys()[0][0].split("."):
-        obj = getattr(obj, part)
-    return float(obj)
-
-
-def predict(name, fitted: dict, extra: dict | None = None, model: str = "rigid", z: float = 1.96,
-            gradients: bool = True, ratio: dict | None = None, center: dict | None = None) -> dict:
-    """Held-out peaks with a linearised ~95 % interval: var = g cov g^T + s^2 y^2 (g by
-    forward differences of 0.02 of each knob's bound span, same model). ``ratio`` multiplies
-    the peaks ({channel: factor}); ``center`` replaces the predicted values (e.g. a flexible
-    run at the fitted point) keeping this interval's half-width."""
-    ks = [KNOBS[n] for n in fitted["knobs"]]
-    vals = fitted["values"]
-    f = ratio or {}
-    pred = {c: v * f.get(c, 1.0) for c, v in evaluate(name, vals, extra, model).items()}
-    ref = reference_values(name)
-    grads = np.zeros((len(CHANNELS), len(ks)))
-    if gradients:
-        for j, k in enumerate(ks):
-            du = 0.02 * (k.to_u(k.upper) - k.to_u(k.lower))
-            u = fitted["u"][j] + (du if fitted["u"][j] + du <= k.to_u(k.upper) else -du)
-            moved = {c: v * f.get(c, 1.0) for c, v in
-                     evaluate(name, {**vals, k.name: k.from_u(u)}, extra, model).items()}
-            grads[:, j] = [(moved[c] - pred[c]) / (u - fitted["u"][j]) for c in CHANNELS]
-    cov = np.asarray(fitted["covariance_u"])
-    out = {}
-    for i, c in enumerate(CHANNELS):
-        var = float(grads[i] @ cov @ grads[i]) + fitted["residual_variance"] * pred[c] ** 2
-        half = z * np.sqrt(var)
-        y = (center or pred)[c]
-        out[c] = {"predicted": y, "lower": y - half, "upper": y + half,
-                  "reference": ref[c], "relative_error": (y - ref[c]) / ref[c],
-                  "reference_inside": bool(y - half <= ref[c] <= y + half)}
-    return out
