@@ -165,12 +165,75 @@ def markdown(doc, knobs) -> str:
     return "\n".join(lines)
 
 
+def sequence(extra) -> dict:
+    """Touchdown sequence at the reference point (rigid): when each pad touches, where the
+    peaks sit, the resting tilt, and the accel/strut errors against the sensor low-pass."""
+    from flexland.analysis.report import model_metrics
+    from flexland.systems import rlv_lander as sysdef
+
+    vals = dict(BASE)
+    out = {}
+    for c in rc.NAMES:
+        r = rc.run_condition(c, vals, extra)
+        t = np.asarray(r.time_s)
+        ch = {k: np.asarray(v) for k, v in r.channels.items()}
+        ref = rc.reference_values(c)
+        touch = [float(t[np.argmax(ch[f"ground_force_{i}"] > 1.0)]) for i in range(1, 5)]
+        acc = ch["accel"] / 9.80665
+        out[c] = {"touchdown_s": touch,
+                  "peak_accel_raw_g": float(acc.max()), "peak_accel_time_s": float(t[np.argmax(acc)]),
+                  "strut_peak_n": [float(ch[f"strut_force_{i}"].max()) for i in range(1, 5)],
+                  "strut_peak_time_s": [float(t[np.argmax(ch[f"strut_force_{i}"])]) for i in range(1, 5)],
+                  "stroke_max_m": [float(ch[f"stroke_{i}"].max()) for i in range(1, 5)],
+                  "stroke_1_at_end_rising": bool(np.argmax(ch["stroke_1"]) >= len(t) - 2),
+                  "tilt_end_deg": float(np.degrees(ch["vehicle_tilt"][-1])),
+                  "lowpass_errors": {}}
+        for lp in (20, 30, 50, 100, 200, 400):
+            m = model_metrics(r, sysdef.SYSTEM, lp)
+            out[c]["lowpass_errors"][lp] = {k: float(m[k] / ref[k] - 1) for k in rc.CHANNELS[:2]}
+    return out
+
+
+def sequence_markdown(seq, command) -> str:
+    lines = ["# Touchdown sequence at the sensitivity reference point (rigid)", "",
+             f"Command: `{command}`", "",
+             "A+ 1.15e-4 m^2, P0 1.6 MPa; conditions 2-3 tilt reading (3 deg, 20 mm between groups).", "",
+             "| condition | pads touch [ms] (legs 1-4) | peak accel raw [g] at [ms] | strut peaks [kN] (legs 1-4) at [ms] | max stroke [mm] (legs 1-4) | resting tilt [deg] |",
+             "|---|---|---|---|---|---|"]
+    for c, v in seq.items():
+        lines.append(f"| {c} | {', '.join(f'{x * 1e3:.1f}' for x in v['touchdown_s'])} | "
+                     f"{v['peak_accel_raw_g']:.3f} at {v['peak_accel_time_s'] * 1e3:.1f} | "
+                     + ", ".join(f"{f / 1e3:.1f}@{tt * 1e3:.0f}" for f, tt in zip(v["strut_peak_n"], v["strut_peak_time_s"]))
+                     + f" | {', '.join(f'{x * 1e3:.1f}' for x in v['stroke_max_m'])}"
+                     + (" (leg 1 still rising at the end)" if v["stroke_1_at_end_rising"] else "")
+                     + f" | {v['tilt_end_deg']:.2f} |")
+    lps = list(next(iter(seq.values()))["lowpass_errors"])
+    lines += ["", "Errors against the test vs the low-pass cut-off of accel and strut (all / 1-2-1 / 2-2):", "",
+              "| cut-off [Hz] | accel error [%] | strut error [%] |", "|---|---|---|"]
+    for lp in lps:
+        lines.append(f"| {lp} | " + " / ".join(f"{seq[c]['lowpass_errors'][lp]['peak_accel_g'] * 100:+.1f}" for c in seq)
+                     + " | " + " / ".join(f"{seq[c]['lowpass_errors'][lp]['peak_strut_force_n'] * 100:+.1f}" for c in seq) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--smoke", action="store_true", help="0.02 s runs, 3 knobs (tests)")
     ap.add_argument("--out", default="cases/studies/results/rlv_loo_sensitivity")
+    ap.add_argument("--sequence-only", action="store_true",
+                    help="only the touchdown sequence at the reference point (3 runs): sequence.md/json")
     args = ap.parse_args(argv)
     t0 = time.time()
+    if args.sequence_only:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        seq = sequence({"simulation.end_time_s": 0.04} if args.smoke else {})
+        cmd = "python cases/studies/rlv_loo_sensitivity.py --sequence-only" + (" --smoke" if args.smoke else "") \
+            + f" --out {args.out}"
+        (out / "sequence.md").write_text(sequence_markdown(seq, cmd))
+        (out / "sequence.json").write_text(json.dumps(seq, indent=1))
+        print(f"wrote {out / 'sequence.md'}")
+        return 0
     knobs = list(rc.KNOBS.values())
     extra = {}
     if args.smoke:
