@@ -38,9 +38,10 @@ LABEL = {"peak_accel_g": "accel", "peak_strut_force_n": "strut", "max_stroke_m":
 SHORT = {"rlv_all_legs": "all", "rlv_1_2_1": "1-2-1", "rlv_2_2": "2-2"}
 NAMED_SETS = {
     "previous (A+, P0)": ["buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa"],
-    "previous + pitch": ["buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa",
-                         "rig.pitch_deg"],
+    "chosen (orifice_precharge_tilt)": ["buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa",
+                                        "rig.pitch_deg"],
 }
+PITCH_UPPER_CHECK = (4.0, 5.0, 6.0)  # the chosen set's pitch sits at its 4 deg bound: is the result the bound's?
 
 
 def _h(k: rc.Knob) -> float:
@@ -125,7 +126,17 @@ def analysis(doc, knobs):
             screened.append({"knobs": [knobs[j].name for j in sub], "wins": wins_of(loo),
                              "held_out_errors": loo, "min_singular_value": min(pair_sv)})
     screened.sort(key=lambda s: (-s["wins"], -s["min_singular_value"]))
-    return {"rows": [f"{c}:{ch}" for c, ch in rows], "base_relative_error": r0.tolist(),
+    names = [k.name for k in knobs]
+    chosen = NAMED_SETS["chosen (orifice_precharge_tilt)"]
+    bound_check = []
+    if all(n in names for n in chosen):
+        import dataclasses
+
+        for up in PITCH_UPPER_CHECK:
+            ks = [dataclasses.replace(k, upper=up) if k.name == "rig.pitch_deg" else k for k in knobs]
+            loo = linear_loo(r0, ju, ks, [names.index(n) for n in chosen], base_u)
+            bound_check.append({"pitch_upper_deg": up, "wins": wins_of(loo), "held_out_errors": loo})
+    return {"bound_check": bound_check,"rows": [f"{c}:{ch}" for c, ch in rows], "base_relative_error": r0.tolist(),
             "jacobian_u": ju.tolist(), "elasticity": el.tolist(), "screened": screened}
 
 
@@ -160,6 +171,13 @@ def markdown(doc, knobs) -> str:
         errs = " / ".join(", ".join(f"{e * 100:+.1f}" for e in s["held_out_errors"][c]) for c in rc.NAMES)
         lines.append(f"| {', '.join(n.split('.')[-1] for n in s['knobs'])} | {s['wins']} | "
                      f"{s['min_singular_value']:.3f} | {errs} |")
+    if "bound_check" in an:
+        lines += ["", "## Bound check: the chosen set with a wider pitch bound (linearised)", "",
+                  "| pitch upper bound [deg] | wins | held-out errors all / 1-2-1 / 2-2 (accel, strut, stroke) [%] |",
+                  "|---|---|---|"]
+        for b in an["bound_check"]:
+            errs = " / ".join(", ".join(f"{e * 100:+.1f}" for e in b["held_out_errors"][c]) for c in rc.NAMES)
+            lines.append(f"| {b['pitch_upper_deg']:g} | {b['wins']} | {errs} |")
     hist = np.bincount([s["wins"] for s in an["screened"]], minlength=10)
     lines += ["", "Subsets by wins: " + ", ".join(f"{w}: {n}" for w, n in enumerate(hist) if n), ""]
     return "\n".join(lines)
@@ -220,6 +238,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--smoke", action="store_true", help="0.02 s runs, 3 knobs (tests)")
     ap.add_argument("--out", default="cases/studies/results/rlv_loo_sensitivity")
+    ap.add_argument("--analyse-only", action="store_true",
+                    help="redo the analysis and sensitivity.md from OUT/sensitivity.json (no runs)")
     ap.add_argument("--sequence-only", action="store_true",
                     help="only the touchdown sequence at the reference point (3 runs): sequence.md/json")
     args = ap.parse_args(argv)
@@ -242,6 +262,14 @@ def main(argv=None) -> int:
         extra = {"simulation.end_time_s": 0.02}
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.analyse_only:
+        doc = json.loads((out / "sensitivity.json").read_text())
+        knobs = [rc.KNOBS[k["name"]] for k in doc["knobs"]]
+        doc["analysis"] = analysis(doc, knobs)
+        (out / "sensitivity.md").write_text(markdown(doc, knobs))
+        (out / "sensitivity.json").write_text(json.dumps(doc, indent=1, default=float))
+        print(f"wrote {out / 'sensitivity.md'} (analysis redone from sensitivity.json)")
+        return 0
     doc = compute(knobs, extra)
     doc["analysis"] = analysis(doc, knobs)
     doc["knobs"] = [{"name": k.name, "lower": k.lower, "upper": k.upper, "log": k.log,
