@@ -19,6 +19,14 @@ and the heavily damped buffers settle to the larger static stroke (the test's 12
 the short lag keeps the impact peaks of a near-simultaneous landing. The step parameter is
 dropped (fixed 20 mm, as the cases); orifice and precharge are fitted. The variant cases are
 written to OUT/cases/ (``extends`` the committed ones).
+
+``--set NAME`` (``rlv_loo_named.py``): a named set of physical knobs (``rlv_calib.py``) chosen
+from the sensitivity study ``rlv_loo_sensitivity.py``, tilt reading, fitted by a chord
+Gauss-Newton on the committed Jacobian; ``--flexible-predict`` adds one flexible run of each
+held-out condition at the rigid-fitted point. Result of record:
+
+    python cases/studies/rlv_loo.py --set orifice_precharge_tilt --max-simulations 40 \
+        --flexible-predict --out cases/studies/results/rlv_loo_named
 """
 from __future__ import annotations
 
