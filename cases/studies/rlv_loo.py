@@ -69,6 +69,9 @@ NAMED_SETS = {
     # touchdown with the group step held (the resting tilt that loads the first legs)
     "orifice_precharge_tilt": ("buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa",
                                "rig.pitch_deg"),
+    # its twin (a check of the choice): the CG height, the lever of the same resting tilt
+    "orifice_precharge_cg": ("buffer.orifice_area_compression_m2", "buffer.precharge_pressure_pa",
+                             "vehicle.cg_height_m"),
 }
 
 

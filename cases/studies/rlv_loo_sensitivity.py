@@ -136,8 +136,10 @@ def analysis(doc, knobs):
             ks = [dataclasses.replace(k, upper=up) if k.name == "rig.pitch_deg" else k for k in knobs]
             loo = linear_loo(r0, ju, ks, [names.index(n) for n in chosen], base_u)
             bound_check.append({"pitch_upper_deg": up, "wins": wins_of(loo), "held_out_errors": loo})
-    return {"bound_check": bound_check,"rows": [f"{c}:{ch}" for c, ch in rows], "base_relative_error": r0.tolist(),
-            "jacobian_u": ju.tolist(), "elasticity": el.tolist(), "screened": screened}
+    hist = np.bincount([s["wins"] for s in screened], minlength=10).tolist()
+    keep = screened[:100] + [s for s in screened[100:] if s["knobs"] in NAMED_SETS.values()]
+    return {"bound_check": bound_check, "n_subsets": len(screened), "wins_histogram": hist,"rows": [f"{c}:{ch}" for c, ch in rows], "base_relative_error": r0.tolist(),
+            "jacobian_u": ju.tolist(), "elasticity": el.tolist(), "screened": keep}
 
 
 def markdown(doc, knobs) -> str:
@@ -159,7 +161,7 @@ def markdown(doc, knobs) -> str:
     lines += ["", "Rig knobs (pitch, group step) do not act on condition 1 (level drop). "
               "`sensor.lowpass_hz` acts on accel and strut only.", "",
               "## Linearised leave-one-out screening (2-4 knobs)", "",
-              f"{len(an['screened'])} subsets; wins = held-out channels below the paper's flexible "
+              f"{an['n_subsets']} subsets (the best 100 and the named sets kept in the JSON); wins = held-out channels below the paper's flexible "
               "errors (of 9). The linearisation is about the reference point; the nonlinear fit "
               "decides. Smallest singular value: of the two-condition Jacobian (6 x k, knobs "
               "scaled by their bound span), worst of the three pairs: small = not identifiable "
@@ -178,8 +180,7 @@ def markdown(doc, knobs) -> str:
         for b in an["bound_check"]:
             errs = " / ".join(", ".join(f"{e * 100:+.1f}" for e in b["held_out_errors"][c]) for c in rc.NAMES)
             lines.append(f"| {b['pitch_upper_deg']:g} | {b['wins']} | {errs} |")
-    hist = np.bincount([s["wins"] for s in an["screened"]], minlength=10)
-    lines += ["", "Subsets by wins: " + ", ".join(f"{w}: {n}" for w, n in enumerate(hist) if n), ""]
+    lines += ["", "Subsets by wins: " + ", ".join(f"{w}: {n}" for w, n in enumerate(an["wins_histogram"]) if n), ""]
     return "\n".join(lines)
 
 
