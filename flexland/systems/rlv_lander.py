@@ -32,6 +32,7 @@ from flexland.physics import oleo
 from flexland.physics.modal_damping import SCHEMES as DAMPING_SCHEMES
 from flexland.results import member_name
 from flexland.systems.rlv_explain import explain_comparison
+from flexland.systems.rlv_footpad import Footpad, check_footpad_case
 from flexland.systems.rlv_sea import Sea, check_sea_end_time
 from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Friction, Ground, Limits, Reference,
                                       Simulation, buffer_ground_causes, buffer_headline,
@@ -203,6 +204,7 @@ class LanderCase:
     buffer: Buffer = None  # type: ignore[assignment]
     ground: Ground = None  # type: ignore[assignment]
     friction: Friction = None  # type: ignore[assignment]
+    footpad: Footpad = section(Footpad)
     touchdown: Touchdown = section(Touchdown)
     simulation: Simulation = section(Simulation)
     sea: Sea = section(Sea)
@@ -225,9 +227,10 @@ class LanderCase:
         if self.sea.enabled and np.any(self.touchdown.leg_offsets_m() > 0):
             return ("key 'touchdown.leg_height_step_m': expected 0 with sea.enabled (the deck "
                     "model takes the vehicle pitch only)")
-        sea_error = check_sea_end_time(self.sea, self.simulation.end_time_s)
-        if sea_error:
-            return sea_error
+        cross_error = (check_sea_end_time(self.sea, self.simulation.end_time_s)
+                       or check_footpad_case(self))
+        if cross_error:
+            return cross_error
         for kind in PROVENANCE_KINDS:
             for key in getattr(self.provenance, kind):
                 try:
@@ -350,6 +353,10 @@ CHANNELS = (
     ChannelSpec("friction_force", "N", "horizontal footpad force magnitude of leg i", count=N_LEGS),
     ChannelSpec("pad_slip_speed", "m/s", "horizontal footpad sole speed on the ground, leg i "
                 "(stick below friction.static_transition_velocity_m_s)", count=N_LEGS),
+    ChannelSpec("pad_normal_deflection", "m", "footpad of leg i: sole (contact patch) towards the "
+                "joint F along the pad axis, compression positive", count=N_LEGS, when="footpad.deflects"),
+    ChannelSpec("pad_tangential_deflection", "m", "footpad of leg i: |sole displacement in the pad "
+                "plane| relative to the joint F", count=N_LEGS, when="footpad.deflects"),
     ChannelSpec("vehicle_height", "m", "rocket body CG height above the ground"),
     ChannelSpec("vehicle_vertical_velocity", "m/s", "rocket body CG vertical velocity, up"),
     ChannelSpec("vehicle_horizontal_displacement", "m", "|CG horizontal displacement|"),

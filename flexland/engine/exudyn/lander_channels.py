@@ -5,6 +5,7 @@ import numpy as np
 
 from flexland.engine.exudyn import runner
 from flexland.engine.exudyn.lander_flexible import flexible_part_energies
+from flexland.engine.exudyn.lander_footpad import pad_channels
 from flexland.engine.exudyn.sea_deck import deck_penetration
 from flexland.physics import contact, friction, oleo
 from flexland.physics.stability import stability_margin_m
@@ -69,14 +70,12 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
             x_pad = leg["layout"]["sole"][0] + st["disp"][:, 0]
             deck_power = deck_power + normal * (handles["deck"].heave_rate_m_s(t)
                                                 + handles["deck"].pitch_rate_rad_s(t) * x_pad)
-        if (f"leg{i}", "tdisp") in sens:  # tangential pad compliance: spring energy, damper power
-            td = runner.sensor_values(mbs, sens[(f"leg{i}", "tdisp")])[1][:, :2]
-            tv = runner.sensor_values(mbs, sens[(f"leg{i}", "tvel")])[1][:, :2]
-            potential = potential + 0.5 * case.leg.pad_tangential_stiffness_n_m * np.sum(td * td, axis=1)
-            power = power + case.leg.pad_tangential_damping_n_s_m * np.sum(tv * tv, axis=1)
         power = power + (oleo.buffer_dissipated_power_w(sd, bp)
                          + (normal - contact.impact_elastic_force_n(pen, gp)) * pen_rate
                          + mu * normal * speed)
+    pad_chans, pad_potential, pad_power = pad_channels(mbs, sens, handles)  # compliant/meshed pads
+    chans.update(pad_chans)
+    potential, power = potential + pad_potential, power + pad_power
     for i, leg in enumerate(handles["legs"]):
         strut = leg["parts"]["strut"]
         if "gauge_row" in strut.extra:  # compression positive, like strut_force

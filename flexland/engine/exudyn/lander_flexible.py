@@ -184,6 +184,7 @@ class FlexibleLegFactory:
     """Builds one leg's parts; reduces each part file once for the four legs."""
 
     case: object
+    footpad: object = None  # pad factory (lander_footpad.MeshedFootpadFactory); None: rigid pad
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -219,7 +220,7 @@ class FlexibleLegFactory:
             "piston": rigid_piston(mbs, case, lay, velocity, gravity, i),
             "aux_beam": self._flexible(mbs, "aux_beam_part", f"aux_beam_{n}", lay["B"], lay["F"],
                                        lay["e_z"], velocity, gravity, ("rocket", "pad")),
-            "footpad": rigid_footpad(mbs, case, lay, velocity, gravity, i),
+            "footpad": (self.footpad or rigid_footpad)(mbs, case, lay, velocity, gravity, i),
         }
 
 

@@ -9,6 +9,7 @@ import numpy as np
 from flexland.engine.exudyn.lander_parts import (Part, add_rigid_part, disc_inertia,
                                                  frame_from_axis, rod_inertia)
 from flexland.systems import rlv_lander as sysdef
+from flexland.systems.rlv_footpad import sole_compliance
 
 
 def leg_layout(case: sysdef.LanderCase, i: int, rot: np.ndarray, trans: np.ndarray) -> dict:
@@ -77,24 +78,11 @@ def rigid_aux_beam(mbs, case, lay, velocity, gravity, i: int) -> Part:
         interfaces={"rocket": lay["B"], "pad": lay["F"]})
 
 
-def sole_plate(mbs, case, lay, velocity, gravity, i: int) -> Part | None:
-    """The sole plate of a tangentially compliant footpad (leg.pad_tangential_stiffness_n_m
-    > 0): a thin disc at the sole, interface 'sole'; None when the compliance is off."""
-    lg = case.leg
-    if not lg.pad_tangential_stiffness_n_m:
-        return None
-    m = lg.pad_sole_mass_kg
-    return add_rigid_part(
-        mbs, f"sole_{i + 1}", mass_kg=m,
-        inertia_kg_m2=disc_inertia(m, lg.footpad_radius_m, 0.01),
-        com_m=lay["sole"], rotation=frame_from_axis(lay["e_z"], lay["e_r"]),
-        velocity_m_s=velocity, gravity_m_s2=gravity, interfaces={"sole": lay["sole"]})
-
-
 def rigid_footpad(mbs, case, lay, velocity, gravity, i: int) -> Part:
     """Footpad disc: interfaces 'joint' and 'aux' (both at F) and 'sole' (contact point)."""
     lg = case.leg
-    mass = lg.footpad_mass_kg - (lg.pad_sole_mass_kg if lg.pad_tangential_stiffness_n_m else 0.0)
+    comp = sole_compliance(case)  # a compliant pad gives part of its mass to the sole plate
+    mass = lg.footpad_mass_kg - (comp["mass_kg"] if comp else 0.0)
     return add_rigid_part(
         mbs, f"footpad_{i + 1}", mass_kg=mass,
         inertia_kg_m2=disc_inertia(mass, lg.footpad_radius_m, lg.footpad_height_m),

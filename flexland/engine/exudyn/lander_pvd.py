@@ -26,8 +26,11 @@ def part_surface(case, part) -> dict:
     """Full-basis data of one FFRF part: surface node indices, triangles (local), x_ref, Psi."""
     lg = case.leg
     # the same part frame as the run (origin on end_a, see lander_flexible.prepared_leg_body)
-    body = recentred_body(truncated_body(reduced_leg_body(case, part.extra["part_key"], part.extra["length_m"]),
-                                         lg.n_modes, lg.flexible_stiffness_scale))
+    if "pvd_body" in part.extra:  # meshed footpad (lander_footpad)
+        body = part.extra["pvd_body"]()
+    else:
+        body = recentred_body(truncated_body(reduced_leg_body(case, part.extra["part_key"], part.extra["length_m"]),
+                                             lg.n_modes, lg.flexible_stiffness_scale))
     tri = body.surface_triangles
     nodes = np.unique(tri)
     local = np.searchsorted(nodes, tri)

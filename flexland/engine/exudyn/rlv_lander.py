@@ -28,11 +28,14 @@ from flexland.engine.exudyn.sea_events import SeaEvents
 from flexland.engine.exudyn.lander_channels import channels_from_sensors
 from flexland.engine.exudyn.lander_forces import add_buffer, add_ground_contact
 from flexland.engine.exudyn.lander_flexible import FlexibleLegFactory
-from flexland.engine.exudyn.lander_legs import leg_layout, rigid_leg_parts, sole_plate
+from flexland.engine.exudyn.lander_footpad import (add_sole_spring, compliant_sole,
+                                                   meshed_footpad_factory)
+from flexland.engine.exudyn.lander_legs import leg_layout, rigid_leg_parts
 from flexland.engine.exudyn.lander_parts import add_rigid_part, frame_from_axis
 from flexland.errors import UserInputError
 from flexland.results import Result
 from flexland.systems import rlv_lander as sysdef
+from flexland.systems.rlv_footpad import sole_compliance
 
 DIVERGENCE_HINT = ("likely cause: a stiffness too high for simulation.step_s (ground "
                    "contact, end stops), a stroke beyond the gas column, or a leg folding "
@@ -44,9 +47,10 @@ _CYLINDRICAL = [1, 1, 0, 1, 1, 0]  # joint z = strut axis: free slide and spin
 def _leg_parts(model: str, case):
     """Leg-part factory ``(mbs, case, layout, velocity, gravity, i) -> {name: Part}``."""
     if model == "rigid":
+        meshed_footpad_factory(case, model)  # refuses a meshed pad on rigid legs
         return rigid_leg_parts
     if model == "flexible":
-        return FlexibleLegFactory(case)
+        return FlexibleLegFactory(case, footpad=meshed_footpad_factory(case, model))
     raise UserInputError(f"--model {model!r}: expected 'rigid' or 'flexible'")
 
 
@@ -71,8 +75,8 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
     layouts = [leg_layout(case, i, rot, trans) for i in range(sysdef.N_LEGS)]
     floors = td.leg_offsets_m()  # differential leg height: floor step under each leg
     leg_parts = [make_leg(mbs, case, lay, velocity, gravity, i) for i, lay in enumerate(layouts)]
-    for i, (lay, parts) in enumerate(zip(layouts, leg_parts)):  # tangentially compliant pads
-        sole = sole_plate(mbs, case, lay, velocity, gravity, i)
+    for i, (lay, parts) in enumerate(zip(layouts, leg_parts)):  # compliant pads: sole plates
+        sole = compliant_sole(mbs, case, lay, velocity, gravity, i)
         if sole is not None:
             parts["sole"] = sole
     # the body takes the rest of the Table-1 total, whatever the (rigid or FE) leg masses are
@@ -106,17 +110,12 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
         buf = add_buffer(mbs, mk["strut"]["buffer"], mk["piston"]["pad"],
                          lay["extended_length_m"], bp, path, keep)
         contact_marker, pad_spring = mk["footpad"]["sole"], None
-        if "sole" in mk:  # sole plate: free in the pad plane on the tangential spring-damper
-            mbs.CreateGenericJoint(itemNumbers=[mk["footpad"]["sole"], mk["sole"]["sole"]],
-                                   position=[], rotationMatrixAxes=frame_from_axis(lay["e_z"], lay["e_r"]),
-                                   constrainedAxes=[0, 0, 1, 1, 1, 1], show=False)
-            k_t, c_t = case.leg.pad_tangential_stiffness_n_m, case.leg.pad_tangential_damping_n_s_m
-            pad_spring = mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
-                markerNumbers=[mk["footpad"]["sole"], mk["sole"]["sole"]], stiffness=[k_t, k_t, 0.0],
-                damping=[c_t, c_t, 0.0], visualization=eii.VObjectConnectorCartesianSpringDamper(show=False)))
+        sole_point = parts["footpad"].extra.get("sole_point_m", lay["sole"])  # meshed: patch centroid
+        if "sole" in mk:  # sole plate on the pad's spring-damper (lander_footpad)
+            pad_spring = add_sole_spring(mbs, case, lay, mk["footpad"]["sole"], mk["sole"]["sole"])
             contact_marker = mk["sole"]["sole"]
         if deck is None:
-            con = add_ground_contact(mbs, ground, lay["sole"], contact_marker, gp, fp, path,
+            con = add_ground_contact(mbs, ground, sole_point, contact_marker, gp, fp, path,
                                      keep, floor_z_m=-float(floors[i]))
         else:
             con = sea_deck.add_deck_contact(mbs, ground, lay["sole"], contact_marker, deck,
@@ -170,7 +169,7 @@ def add_sensors(mbs, handles) -> dict:
                     outputVariableType=var)
         if leg.get("pad_spring") is not None:
             for name, var in (("tdisp", ov.Displacement), ("tvel", ov.Velocity)):
-                _sensor(mbs, sens, (f"leg{i}", name), kind="object", objectNumber=leg["pad_spring"],
+                _sensor(mbs, sens, (f"leg{i}", name), kind="object", objectNumber=leg["pad_spring"]["object"],
                         outputVariableType=var)
     sens["_parts"] = parts
     return sens
@@ -210,7 +209,7 @@ def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltMo
 
     def configure(settings):
         settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-        if model == "flexible" or case.leg.pad_tangential_stiffness_n_m:
+        if model == "flexible" or sole_compliance(case) is not None:
             # a compliant sole plate reaches the stiff stick band through a spring, as the
             # flexible parts do: the same adaptive-step Newton settings
             configure_flexible_solver(settings)
@@ -246,7 +245,8 @@ def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltMo
         meta["part_masses_kg"] = {k: p.mass_kg for k, p in handles["legs"][0]["parts"].items()}
         parts = handles["legs"][0]["parts"]
         meta["modal_damping"] = {k: {key: v for key, v in parts[k].extra["damping"].items()
-                                     if key != "frame_fixed_ratios"} for k in ("strut", "aux_beam")}
+                                     if key != "frame_fixed_ratios"}
+                                 for k in ("strut", "aux_beam", "footpad") if "damping" in parts[k].extra}
         meta["report_notes"] = [damping_note(case, meta["modal_damping"])]
     built = runner.BuiltModel(sc, mbs, read_channels, DIVERGENCE_HINT, configure=configure,
                               meta=meta, keep=handles.pop("keep"))
