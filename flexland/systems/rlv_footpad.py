@@ -26,7 +26,7 @@ class Footpad:
     model: str = quantity("rigid", choices=FOOTPAD_MODELS, doc="rigid disc, spring-damper "
                           "sole plate ('compliance') or CB/FFRF meshed pad ('meshed')")
     part: str = quantity("", doc="'meshed': footpad part file (shape 'footpad')")
-    n_modes: int = quantity(4, ge=0, le=24, doc="'meshed': fixed-interface CB modes of the pad "
+    n_modes: int = quantity(8, ge=0, le=24, doc="'meshed': fixed-interface CB modes of the pad "
                             "(on top of the 6 static modes of the contact patch)")
     tangential_stiffness_n_m: float = quantity(0.0, ge=0, le=1e12, doc="'compliance': sole "
                                                "plate spring in the pad plane (> 0)")

@@ -160,6 +160,7 @@ def meshed_footpad_factory(case, model: str):
     if model != "flexible":
         raise UserInputError(f"key 'footpad.model' = 'meshed': expected --model flexible "
                              f"(got --model {model}; the rigid model has rigid parts only)")
+    footpad_part(case)  # a bad part file fails here, before any leg part is reduced
     return MeshedFootpadFactory(case)
 
 
