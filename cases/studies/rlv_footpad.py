@@ -1,19 +1,22 @@
 """Seed 000: the footpad as a meshed flexible part, and its equivalence to a contact compliance
 (issue 14 item 1).
 
-    python cases/studies/rlv_footpad.py [--smoke] [--end-time S] --out cases/studies/results/rlv_footpad
+    python cases/studies/rlv_footpad.py [--smoke] [--end-time S] [--case NAME] [--core] --out DIR
 
 1. The pad part (``fem_meshes/rlv_footpad.toml``: gmsh tet10, Craig-Bampton with the joint
    interface at F and the contact patch on the sole): mass, static stiffness of the patch
    against the joint (normal and tangential; CB basis vs the full FE model with the same rigid
    patch vs the full FE model under a uniform patch traction) and the first joint-clamped
    frequencies (CB vs full FE) -> ``pad.json``.
-2. The all-legs case with flexible legs and three pad models: ``rigid`` (the case), ``compliance``
-   (a sole plate on springs whose stiffnesses are the CB static stiffnesses of step 1, mass =
-   the pad's Guyan mass of the patch translation, damping critical as the Adams default gives
-   every pad mode above 1 kHz) and ``meshed`` (the CB/FFRF pad itself). Peaks of accel, strut 1,
-   stroke 1, ground force 1, the leg-1 pad stick time after the touchdown transient, pad
-   deflections and CPU time -> ``footpad.json``, ``footpad.md``, ``histories.png``.
+2. The case (default all legs) with flexible legs and the pad models: ``rigid`` (the case),
+   ``compliance`` (a sole plate on springs whose stiffnesses are the CB static stiffnesses of
+   step 1, damping critical as the Adams default gives every pad mode above 1 kHz; sole mass
+   either the pad's Guyan mass of the patch translation or the sole plate under the patch) and
+   ``meshed`` (the CB/FFRF pad itself), plus checks of the meshed pad with static modes only
+   and with half the time step (``--core``: rigid, compliance with the patch sole, meshed).
+   Peaks of accel, strut 1, stroke 1, ground force 1, the leg-1 pad stick time after the
+   touchdown transient, pad deflections and CPU time -> ``footpad.json``, ``footpad.md``,
+   ``histories.png``.
 """
 from __future__ import annotations
 
@@ -31,7 +34,7 @@ from flexland.fem.footpad import build_footpad_body, footpad_report
 from flexland.systems.rlv_lander import SYSTEM
 
 REPO = Path(__file__).resolve().parents[2]
-CASE = REPO / "cases" / "rlv_all_legs.toml"
+CORE = ("rigid pad", "compliance (CB stiffness, sole under the patch)", "meshed pad (CB/FFRF)")
 PAD_PART = "../fem_meshes/rlv_footpad.toml"
 
 
@@ -70,14 +73,26 @@ def smoke_part(out: Path) -> str:
 
 
 def runs(pad: dict, part: str, smoke: bool) -> dict:
+    """Pad models, plus three checks: the compliance with the light sole plate under the patch
+    only (the touchdown spike's mass), the meshed pad with static modes only (do its ~400 Hz
+    modes matter?) and with half the time step (is the stick-slip history resolved?)."""
     c = pad["compliance"]
-    comp = ["footpad.model=compliance"] + [f"footpad.{k}={c[k]:.6g}" for k in (
-        "tangential_stiffness_n_m", "normal_stiffness_n_m", "tangential_damping_n_s_m",
-        "normal_damping_n_s_m", "sole_mass_kg")]
-    meshed = ["footpad.model=meshed", f"footpad.part={part}"]
-    if smoke:
-        meshed.append("footpad.n_modes=4")
-    return {"rigid pad": [], "compliance (CB stiffness)": comp, "meshed pad (CB/FFRF)": meshed}
+
+    def comp(sole_kg):
+        keys = ("tangential_stiffness_n_m", "normal_stiffness_n_m")
+        damp = {"tangential_damping_n_s_m": 2.0 * np.sqrt(c["tangential_stiffness_n_m"] * sole_kg),
+                "normal_damping_n_s_m": 2.0 * np.sqrt(c["normal_stiffness_n_m"] * sole_kg)}
+        return (["footpad.model=compliance", f"footpad.sole_mass_kg={sole_kg:.6g}"]
+                + [f"footpad.{k}={c[k]:.6g}" for k in keys] + [f"footpad.{k}={v:.6g}" for k, v in damp.items()])
+
+    meshed = ["footpad.model=meshed", f"footpad.part={part}"] + (["footpad.n_modes=4"] if smoke else [])
+    g = pad["part"]
+    patch_kg = np.pi * g["patch_radius_m"] ** 2 * g["sole_thickness_m"] * g["material"]["density_kg_m3"]
+    return {"rigid pad": [], "compliance (CB stiffness, Guyan sole mass)": comp(c["sole_mass_kg"]),
+            "compliance (CB stiffness, sole under the patch)": comp(patch_kg),
+            "meshed pad (CB/FFRF)": meshed,
+            "meshed pad, static modes only": meshed + ["footpad.n_modes=0"],
+            "meshed pad, step / 2": meshed + ["simulation.step_s=5e-5"]}
 
 
 def summary(case, res, cpu_s: float) -> dict:
@@ -101,19 +116,40 @@ def summary(case, res, cpu_s: float) -> dict:
 
 
 def table(rows: dict) -> str:
-    base = rows["rigid pad"]
+    base, ref = rows["rigid pad"], rows["meshed pad (CB/FFRF)"]
     lines = ["| pad model | accel [g] | strut 1 [kN] | stroke 1 [mm] | ground 1 [kN] | vs rigid pad "
-             "(accel / strut / stroke) | pad 1 stuck after 1 ms [ms] | pad 1 max deflection n / t "
-             "[um] | CPU [s] |", "|---|---|---|---|---|---|---|---|---|"]
+             "(accel / strut / stroke) | vs meshed pad (accel / strut / stroke / ground) | pad 1 "
+             "stuck after 1 ms [ms] (first) | pad 1 max deflection n / t [um] | CPU [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    keys = ("peak_accel_g", "peak_strut_force_n", "max_stroke_m", "peak_ground_force_n")
     for name, r in rows.items():
-        rel = " / ".join(f"{100 * (r[k] / base[k] - 1):+.2f} %" for k in
-                         ("peak_accel_g", "peak_strut_force_n", "max_stroke_m"))
+        rel = " / ".join(f"{100 * (r[k] / base[k] - 1):+.2f} %" for k in keys[:3])
+        rel_m = " / ".join(f"{100 * (r[k] / ref[k] - 1):+.2f} %" for k in keys)
         dn = r.get("max_pad_normal_deflection_1_m")
         defl = "-" if dn is None else f"{dn * 1e6:.1f} / {r['max_pad_tangential_deflection_1_m'] * 1e6:.1f}"
+        first = r["pad1_first_stick_ms"]
         lines.append(f"| {name} | {r['peak_accel_g']:.4f} | {r['peak_strut_force_n'] / 1e3:.2f} | "
                      f"{r['max_stroke_m'] * 1e3:.2f} | {r['peak_ground_force_n'] / 1e3:.1f} | {rel} | "
-                     f"{r['pad1_stick_ms']:.1f} | {defl} | {r['cpu_s']:.1f} |")
+                     f"{rel_m} | {r['pad1_stick_ms']:.1f} ({'-' if first is None else f'{first:.1f}'}) | "
+                     f"{defl} | {r['cpu_s']:.1f} |")
     return "\n".join(lines)
+
+
+def reading(rows: dict) -> str:
+    """Computed reading: how far each pad model is from the meshed pad on the three headline
+    peaks, and whether the step-halved meshed run agrees."""
+    ref = rows["meshed pad (CB/FFRF)"]
+    keys = ("peak_accel_g", "peak_strut_force_n", "max_stroke_m")
+    out = []
+    for name, r in rows.items():
+        if name == "meshed pad (CB/FFRF)":
+            continue
+        worst = max(abs(r[k] / ref[k] - 1) for k in keys)
+        stick = r["pad1_stick_ms"] - ref["pad1_stick_ms"]
+        out.append(f"- {name}: largest headline deviation from the meshed pad {100 * worst:.2f} % "
+                   f"({'within 1 %' if worst <= 0.01 else 'within 2 %' if worst <= 0.02 else 'beyond 2 %'}); "
+                   f"pad-1 stick time {stick:+.1f} ms; CPU {r['cpu_s'] / ref['cpu_s']:.2f}x the meshed pad's")
+    return "\n".join(out)
 
 
 def pad_table(p: dict) -> str:
@@ -135,18 +171,21 @@ def plot(results: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    keys = [("accel", 1 / G0, "accel [g]"), ("strut_force_1", 1e-3, "strut 1 [kN]"),
-            ("pad_slip_speed_1", 1.0, "pad 1 slip speed [m/s]"),
-            ("pad_tangential_deflection_1", 1e6, "pad 1 tangential deflection [um]")]
-    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 10), sharex=True)
-    for name, res in results.items():
-        for ax, (key, scale, label) in zip(axes, keys):
+    keys = [("accel", 1 / G0, "accel [g]", 0.05), ("strut_force_1", 1e-3, "strut 1 [kN]", 0.05),
+            ("ground_force_1", 1e-3, "ground force 1 [kN]", 0.01),
+            ("pad_slip_speed_1", 1.0, "pad 1 slip speed [m/s]", None),
+            ("pad_tangential_deflection_1", 1e6, "pad 1 tangential deflection [um]", 0.05)]
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 12))
+    for c, (name, res) in enumerate(results.items()):
+        for ax, (key, scale, label, xmax) in zip(axes, keys):
             if key in res.channels:
-                ax.plot(res.time_s * 1e3, res[key] * scale, label=name, lw=1)
+                sel = res.time_s <= (xmax if xmax else res.time_s[-1])
+                ax.plot(res.time_s[sel] * 1e3, res[key][sel] * scale, label=name, lw=1, color=f"C{c}")
             ax.set_ylabel(label)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("time after touchdown [ms]")
-    axes[2].set_yscale("symlog", linthresh=1e-3)
+    axes[0].legend(fontsize=7)
+    for ax in axes:
+        ax.set_xlabel("time after touchdown [ms]")
+    axes[3].set_yscale("symlog", linthresh=1e-3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -157,34 +196,45 @@ def main(argv=None) -> dict:
     ap.add_argument("--out", required=True)
     ap.add_argument("--smoke", action="store_true", help="coarse pad mesh, 10 ms")
     ap.add_argument("--end-time", type=float, default=None, help="simulated time [s] (default 0.6, the case)")
+    ap.add_argument("--case", default="rlv_all_legs", help="lander case in cases/ (default rlv_all_legs)")
+    ap.add_argument("--core", action="store_true", help="only the rigid, compliance (patch sole) "
+                    "and meshed pads (no Guyan-mass, static-mode and step checks)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     end = args.end_time or (0.01 if args.smoke else 0.6)
     part = smoke_part(out) if args.smoke else PAD_PART
     base = [f"simulation.end_time_s={end}", f"footpad.part={part}"]
-    pad = pad_data(load_case(CASE, base))
+    case_path = REPO / "cases" / f"{args.case}.toml"
+    pad = pad_data(load_case(case_path, base))
     (out / "pad.json").write_text(json.dumps(pad, indent=1))
     results, rows, variants = {}, {}, runs(pad, part, args.smoke)
+    if args.core:
+        variants = {k: v for k, v in variants.items() if k in CORE}
     for name, overrides in variants.items():
-        case = load_case(CASE, base + overrides)
+        case = load_case(case_path, base + overrides)
         c0 = time.process_time()
         res = simulate(case, model="flexible")
         results[name] = res
         rows[name] = summary(case, res, time.process_time() - c0)
         print(name, json.dumps(rows[name]), flush=True)
-    command = "python cases/studies/rlv_footpad.py" + (" --smoke" if args.smoke else "") + \
-        (f" --end-time {args.end_time:g}" if args.end_time else "") + f" --out {args.out}"
-    data = {"command": command, "smoke": args.smoke, "end_time_s": end, "overrides": variants,
+    command = ("python cases/studies/rlv_footpad.py" + (" --smoke" if args.smoke else "")
+               + (f" --end-time {args.end_time:g}" if args.end_time else "")
+               + (f" --case {args.case}" if args.case != "rlv_all_legs" else "")
+               + (" --core" if args.core else "") + f" --out {args.out}")
+    data = {"command": command, "case": args.case, "smoke": args.smoke, "end_time_s": end, "overrides": variants,
             "runs": rows, "pad": {k: pad[k] for k in ("mass_kg", "stiffness_cb", "compliance")}}
     (out / "footpad.json").write_text(json.dumps(data, indent=1))
-    text = (f"# Footpad models: rigid vs compliance vs meshed (seed 000, all legs, flexible legs)\n\n"
+    text = (f"# Footpad models: rigid vs compliance vs meshed (seed 000, {args.case}, flexible legs)\n\n"
             f"Command: `{command}` ({end:g} s simulated)\n\n"
             f"## The pad part ({pad['n_nodes']} nodes, {pad['n_elements']} tet10, "
             f"{pad['mass_kg']:.2f} kg, CB basis {pad['n_modes_basis']} modes)\n\n"
             + pad_table(pad) + "\n\nCompliance-model values from the CB column: "
             + ", ".join(f"{k} = {v:.4g}" for k, v in pad["compliance"].items() if not isinstance(v, list))
-            + "\n\n## Lander, all legs, flexible legs\n\n" + table(rows)
+            + f"\n\n## Lander, {args.case}, flexible legs\n\n" + table(rows)
+            + "\n\n'ground 1' is the touchdown spike of the pad-1 ground force; CPU is process time "
+            "of the run (the meshed pad's invariants are prepared in its first run, then cached)."
+            "\n\n## Reading (computed)\n\n" + reading(rows)
             + "\n\n![histories](histories.png)\n")
     (out / "footpad.md").write_text(text)
     plot(results, out / "histories.png")

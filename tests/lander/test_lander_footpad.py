@@ -139,8 +139,7 @@ def test_bad_pad_part_dimensions_are_named(tmp_path, repo):
 def test_compliance_pad_deflects_by_its_springs(repo):
     """footpad.model = 'compliance' (rigid legs): the sole plate's normal spring carries the
     ground force (k_n d_n ~ N once the touchdown transient has passed), its tangential
-    deflection stays below the friction bound mu_s N / k_t, and a rigid pad writes no pad
-    channels."""
+    spring carries the friction force (k_t d_t ~ mu N), and a rigid pad writes no pad channels."""
     from flexland.analysis.runs import simulate
 
     k_n, k_t = 1e9, 2e8
@@ -152,8 +151,9 @@ def test_compliance_pad_deflects_by_its_springs(repo):
     late = r.time_s > 0.01
     n = r["ground_force_1"][late]
     assert np.median(k_n * r["pad_normal_deflection_1"][late] / n) == pytest.approx(1.0, abs=0.05)
-    bound = case.friction.static_coefficient * r["ground_force_1"] / k_t
-    assert np.all(r["pad_tangential_deflection_1"] <= 1.05 * bound + 1e-9)
+    # and the tangential spring carries the friction force (sole plate of 1 kg: no inertia to speak of)
+    tangential = k_t * r["pad_tangential_deflection_1"][late] / r["friction_force_1"][late]
+    assert np.median(tangential) == pytest.approx(1.0, abs=0.1)
     err = np.max(np.abs(r["energy_error"])) / (0.5 * 5200 * 4.0)
     assert err < 0.01
     rigid = simulate(load_case(repo / "cases" / "rlv_all_legs.toml", ["simulation.end_time_s=0.002"]))
