@@ -126,7 +126,8 @@ def test_every_physical_value_has_one_provenance(repo, name):
     case = load_case(repo / "cases" / f"{name}.toml")
     raw = resolve_case_raw(repo / "cases" / f"{name}.toml")[0]
     physical = {k for k in _leaf_keys(raw) if k.split(".")[0] in
-                ("vehicle", "leg", "buffer", "ground", "friction", "touchdown", "simulation")}
+                ("vehicle", "leg", "buffer", "ground", "friction", "footpad", "touchdown",
+                 "simulation")}
     prov = case.provenance
     listed = [k for kind in sysdef.PROVENANCE_KINDS for k in getattr(prov, kind)]
     assert len(listed) == len(set(listed)), "a key is listed under two kinds"
