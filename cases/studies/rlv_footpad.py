@@ -2,6 +2,7 @@
 (issue 14 item 1).
 
     python cases/studies/rlv_footpad.py [--smoke] [--end-time S] [--case NAME] [--core] --out DIR
+    python cases/studies/rlv_footpad.py --collect --out DIR    (table over DIR and DIR/<case>/)
 
 1. The pad part (``fem_meshes/rlv_footpad.toml``: gmsh tet10, Craig-Bampton with the joint
    interface at F and the contact patch on the sole): mass, static stiffness of the patch
@@ -38,14 +39,14 @@ CORE = ("rigid pad", "compliance (CB stiffness, sole under the patch)", "meshed 
 PAD_PART = "../fem_meshes/rlv_footpad.toml"
 
 
-def pad_data(case) -> dict:
+def pad_data(case, smoke: bool = False) -> dict:
     """Step 1: the pad part's FE/CB figures, plus the compliance-model values derived from them."""
     from flexland.engine.exudyn.lander_footpad import footpad_part
 
     pad = footpad_part(case)
     t0 = time.perf_counter()
     body = build_footpad_body(pad, case.footpad.n_modes)
-    rep = footpad_report(body)
+    rep = footpad_report(body, 4 if smoke else 6, free_patch=not smoke)
     rep["report_s"] = time.perf_counter() - t0
     psi = body.mode_basis[:, :body.n_static_modes]  # patch x, y, z, rotations
     guyan = psi.T @ (body.mass_matrix @ psi)
@@ -67,7 +68,7 @@ def smoke_part(out: Path) -> str:
     text = (REPO / "fem_meshes" / "rlv_footpad.toml").read_text()
     coarse = text.replace("mesh_size_m = 0.02", "mesh_size_m = 0.04")
     assert coarse != text
-    path = out / "rlv_footpad_smoke.toml"
+    path = out / "rlv_footpad.toml"  # same name and geometry as the test suite's coarse pad (cache)
     path.write_text(coarse)
     return str(path.resolve())
 
@@ -85,7 +86,7 @@ def runs(pad: dict, part: str, smoke: bool) -> dict:
         return (["footpad.model=compliance", f"footpad.sole_mass_kg={sole_kg:.6g}"]
                 + [f"footpad.{k}={c[k]:.6g}" for k in keys] + [f"footpad.{k}={v:.6g}" for k, v in damp.items()])
 
-    meshed = ["footpad.model=meshed", f"footpad.part={part}"] + (["footpad.n_modes=4"] if smoke else [])
+    meshed = ["footpad.model=meshed", f"footpad.part={part}"]
     g = pad["part"]
     patch_kg = np.pi * g["patch_radius_m"] ** 2 * g["sole_thickness_m"] * g["material"]["density_kg_m3"]
     return {"rigid pad": [], "compliance (CB stiffness, Guyan sole mass)": comp(c["sole_mass_kg"]),
@@ -191,23 +192,55 @@ def plot(results: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def collect(out: Path) -> str:
+    """``--collect``: one table over the conditions run into OUT (all legs) and OUT/<case>/."""
+    files = [out / "footpad.json"] + sorted(out.glob("*/footpad.json"))
+    lines = ["| condition | pad model | accel [g] | strut 1 [kN] | stroke 1 [mm] | vs meshed pad "
+             "(accel / strut / stroke) | pad 1 stuck [ms] | CPU [s] | command |", "|---|---|---|---|---|---|---|---|---|"]
+    keys = ("peak_accel_g", "peak_strut_force_n", "max_stroke_m")
+    for f in files:
+        if not f.is_file():
+            continue
+        d = json.loads(f.read_text())
+        ref = d["runs"]["meshed pad (CB/FFRF)"]
+        for name in CORE:
+            r = d["runs"][name]
+            rel = " / ".join(f"{100 * (r[k] / ref[k] - 1):+.2f} %" for k in keys)
+            lines.append(f"| {d.get('case', 'rlv_all_legs')} | {name} | {r['peak_accel_g']:.4f} | "
+                         f"{r['peak_strut_force_n'] / 1e3:.2f} | {r['max_stroke_m'] * 1e3:.2f} | {rel} | "
+                         f"{r['pad1_stick_ms']:.1f} | {r['cpu_s']:.1f} | `{d['command']}` |")
+    text = ("# Footpad models over the three Table-1 conditions (flexible legs)\n\n"
+            "Command: `python cases/studies/rlv_footpad.py --collect --out " + str(out) + "` (after the "
+            "runs named in the last column)\n\n" + "\n".join(lines) + "\n")
+    (out / "conditions.md").write_text(text)
+    return text
+
+
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True)
-    ap.add_argument("--smoke", action="store_true", help="coarse pad mesh, 10 ms")
+    ap.add_argument("--smoke", action="store_true", help="coarse pad mesh (40 mm, 4 modes), 4 ms")
     ap.add_argument("--end-time", type=float, default=None, help="simulated time [s] (default 0.6, the case)")
+    ap.add_argument("--extra", action="append", default=[], help="KEY=VALUE override for every "
+                    "run (e.g. coarse leg part files)")
+    ap.add_argument("--collect", action="store_true", help="only write OUT/conditions.md from "
+                    "the footpad.json files in OUT and OUT/<case>/")
     ap.add_argument("--case", default="rlv_all_legs", help="lander case in cases/ (default rlv_all_legs)")
     ap.add_argument("--core", action="store_true", help="only the rigid, compliance (patch sole) "
                     "and meshed pads (no Guyan-mass, static-mode and step checks)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    end = args.end_time or (0.01 if args.smoke else 0.6)
+    if args.collect:
+        print(collect(out))
+        return {}
+    end = args.end_time or (0.004 if args.smoke else 0.6)
     part = smoke_part(out) if args.smoke else PAD_PART
-    base = [f"simulation.end_time_s={end}", f"footpad.part={part}"]
+    base = [f"simulation.end_time_s={end}", f"footpad.part={part}"] + (
+        ["footpad.n_modes=4"] if args.smoke else []) + list(args.extra)
     case_path = REPO / "cases" / f"{args.case}.toml"
-    pad = pad_data(load_case(case_path, base))
-    (out / "pad.json").write_text(json.dumps(pad, indent=1))
+    pad = pad_data(load_case(case_path, base), args.smoke)
+    (out / "pad.json").write_text(json.dumps(pad, indent=1, allow_nan=True))
     results, rows, variants = {}, {}, runs(pad, part, args.smoke)
     if args.core:
         variants = {k: v for k, v in variants.items() if k in CORE}
@@ -221,7 +254,8 @@ def main(argv=None) -> dict:
     command = ("python cases/studies/rlv_footpad.py" + (" --smoke" if args.smoke else "")
                + (f" --end-time {args.end_time:g}" if args.end_time else "")
                + (f" --case {args.case}" if args.case != "rlv_all_legs" else "")
-               + (" --core" if args.core else "") + f" --out {args.out}")
+               + (" --core" if args.core else "") + "".join(f" --extra {e}" for e in args.extra)
+               + f" --out {args.out}")
     data = {"command": command, "case": args.case, "smoke": args.smoke, "end_time_s": end, "overrides": variants,
             "runs": rows, "pad": {k: pad[k] for k in ("mass_kg", "stiffness_cb", "compliance")}}
     (out / "footpad.json").write_text(json.dumps(data, indent=1))
@@ -238,6 +272,7 @@ def main(argv=None) -> dict:
             + "\n\n![histories](histories.png)\n")
     (out / "footpad.md").write_text(text)
     plot(results, out / "histories.png")
+    data["results"] = results  # for callers (tests); not written
     return data
 
 

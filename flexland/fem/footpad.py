@@ -363,8 +363,9 @@ def clamped_frequencies_hz(body: ReducedBody, n: int = 6, model: str = "cb") -> 
     return to_hz(np.sort(vals))
 
 
-def footpad_report(body: ReducedBody, n_freq: int = 6) -> dict:
-    """Mass, static stiffness (CB, full FE rbe2, full FE traction) and joint-clamped frequencies."""
+def footpad_report(body: ReducedBody, n_freq: int = 6, free_patch: bool = True) -> dict:
+    """Mass, static stiffness (CB, full FE rbe2, full FE traction) and joint-clamped frequencies
+    (CB, full FE rigid patch and, with ``free_patch``, full FE free patch)."""
     cb = cb_static_stiffness(body)
     rbe2 = full_static_stiffness(body, "rbe2")
     trac = full_static_stiffness(body, "traction")
@@ -372,7 +373,7 @@ def footpad_report(body: ReducedBody, n_freq: int = 6) -> dict:
     n = min(n_freq, n_cb)
     f_cb = clamped_frequencies_hz(body, n, "cb")
     f_rbe2 = clamped_frequencies_hz(body, n, "full_rbe2")
-    f_full = clamped_frequencies_hz(body, n, "full")
+    f_full = clamped_frequencies_hz(body, n, "full") if free_patch else np.full(n, np.nan)
     return {"mass_kg": body.mass_kg, "n_nodes": body.n_nodes, "n_elements": body.n_elements,
             "n_modes_basis": n_cb, "stiffness_cb": cb, "stiffness_full_rbe2": rbe2,
             "stiffness_full_traction": trac,

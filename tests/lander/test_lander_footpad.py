@@ -38,13 +38,13 @@ def test_pad_mass_is_the_meshed_volume(pad_body):
     assert body.mode_basis.shape[1] == 6 + 4  # patch static modes + fixed-interface modes
 
 
-def test_cb_static_stiffness_matches_the_full_fe_model(pad_body):
-    from flexland.fem.footpad import cb_static_stiffness, full_static_stiffness
+def test_cb_static_stiffness_matches_the_full_fe_model(study):
+    """flexland.fem.footpad via the study's pad.json: CB static modes vs the full FE model with
+    the same rigid patch (solved on the full mesh) and under a uniform patch traction."""
+    import json
 
-    _, body = pad_body
-    cb = cb_static_stiffness(body)
-    rbe2 = full_static_stiffness(body, "rbe2")  # same rigid patch, solved on the full mesh
-    traction = full_static_stiffness(body, "traction")  # uniform patch load, patch deforms
+    pad = json.loads((study[1] / "pad.json").read_text())
+    cb, rbe2, traction = (pad[k] for k in ("stiffness_cb", "stiffness_full_rbe2", "stiffness_full_traction"))
     for key in ("normal_n_m", "tangential_n_m"):
         assert cb[key] == pytest.approx(rbe2[key], rel=1e-6)
         assert traction[key] < cb[key]  # a rigid patch can only stiffen
@@ -55,38 +55,57 @@ def test_cb_static_stiffness_matches_the_full_fe_model(pad_body):
     assert 5.0 < cb["normal_n_m"] / cb["tangential_n_m"] < 20.0
 
 
-def test_cb_frequencies_match_the_full_fe_model(pad_body):
-    from flexland.fem.footpad import clamped_frequencies_hz
+def test_cb_frequencies_match_the_full_fe_model(study):
+    import json
 
-    _, body = pad_body
-    cb = clamped_frequencies_hz(body, 4, "cb")
-    full = clamped_frequencies_hz(body, 4, "full_rbe2")
-    assert np.allclose(cb, full, rtol=1e-3)  # the 4 fixed-interface modes: the lowest 4
+    pad = json.loads((study[1] / "pad.json").read_text())
+    cb, full = np.array(pad["clamped_frequencies_cb_hz"]), np.array(pad["clamped_frequencies_full_rbe2_hz"])
+    assert len(cb) == 4 and np.allclose(cb, full, rtol=1e-3)  # 4 fixed-interface modes: the lowest 4
     assert 300.0 < full[0] < 600.0  # sole rim flapping on the boss
 
 
-def test_meshed_pad_lander_writes_the_pad_channels(repo, coarse_parts, coarse_pad):
-    from flexland.analysis.runs import simulate
+@pytest.fixture(scope="module")
+def study(repo, tmp_path_factory, coarse_parts, pad_body):
+    """cases/studies/rlv_footpad.py --smoke --core (coarse legs and pad, 4 ms): the pad figures
+    and the rigid, compliance and meshed pad runs (one meshed-pad lander run for the tests)."""
+    import importlib.util
 
-    case = load_case(repo / "cases" / "rlv_all_legs.toml", coarse_parts + FAST + [
-        "simulation.end_time_s=0.006", "footpad.model=meshed", f"footpad.part={coarse_pad}",
-        "footpad.n_modes=4"])
-    r = simulate(case, model="flexible")
+    spec = importlib.util.spec_from_file_location("rlv_footpad", repo / "cases" / "studies" / "rlv_footpad.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path_factory.mktemp("footpad_study")
+    extra = sum((["--extra", o] for o in coarse_parts + FAST), [])
+    return mod, out, mod.main(["--smoke", "--core", "--out", str(out), *extra])
+
+
+def test_meshed_pad_lander_writes_the_pad_channels(study):
+    from flexland.fem.footpad import build_footpad_body, cb_static_stiffness, load_footpad
+
+    _, out, doc = study
+    r = doc["results"]["meshed pad (CB/FFRF)"]
     for i in (1, 2, 3, 4):
         dn, dt = r[f"pad_normal_deflection_{i}"], r[f"pad_tangential_deflection_{i}"]
         assert np.all(np.isfinite(dn)) and np.all(np.isfinite(dt))
         assert 1e-7 < dn.max() < 1e-4  # ~ 10 um: the pad compresses under ~1e5 N
-    # quasi-static check late in the run: ground force ~ normal pad stiffness x deflection
-    from flexland.fem.footpad import build_footpad_body, cb_static_stiffness
-    from flexland.engine.exudyn.lander_footpad import footpad_part
-
-    k_n = cb_static_stiffness(build_footpad_body(footpad_part(case), 4))["normal_n_m"]
-    late = r.time_s > 0.004
+    # quasi-static check after the touchdown spike: ground force ~ normal pad stiffness x deflection
+    k_n = cb_static_stiffness(build_footpad_body(load_footpad(out / "rlv_footpad.toml"), 4))["normal_n_m"]
+    late = r.time_s > 0.002
     ratio = np.median(k_n * r["pad_normal_deflection_1"][late] / r["ground_force_1"][late])
     assert 0.6 < ratio < 1.4
     assert r.meta["part_masses_kg"]["footpad"] == pytest.approx(12.18, rel=0.01)
-    err = np.max(np.abs(r["energy_error"])) / (0.5 * 5200 * 4.0)
-    assert err < 0.02
+    assert np.max(np.abs(r["energy_error"])) / (0.5 * 5200 * 4.0) < 0.02
+    assert "pad_normal_deflection_1" not in doc["results"]["rigid pad"].channels
+
+
+def test_footpad_study_smoke(study):
+    import json
+
+    mod, out, doc = study
+    assert list(doc["runs"]) == list(mod.CORE)
+    pad = json.loads((out / "pad.json").read_text())
+    assert pad["stiffness_cb"]["normal_n_m"] == pytest.approx(pad["stiffness_full_rbe2"]["normal_n_m"], rel=1e-6)
+    assert doc["overrides"]["compliance (CB stiffness, sole under the patch)"][1] == "footpad.sole_mass_kg=1.05935"
+    assert "## Reading (computed)" in (out / "footpad.md").read_text()
 
 
 @pytest.mark.parametrize("overrides, fragment", [
@@ -139,7 +158,7 @@ def test_bad_pad_part_dimensions_are_named(tmp_path, repo):
 def test_compliance_pad_deflects_by_its_springs(repo):
     """footpad.model = 'compliance' (rigid legs): the sole plate's normal spring carries the
     ground force (k_n d_n ~ N once the touchdown transient has passed), its tangential
-    spring carries the friction force (k_t d_t ~ mu N), and a rigid pad writes no pad channels."""
+    spring carries the friction force (k_t d_t ~ mu N)."""
     from flexland.analysis.runs import simulate
 
     k_n, k_t = 1e9, 2e8
@@ -156,5 +175,4 @@ def test_compliance_pad_deflects_by_its_springs(repo):
     assert np.median(tangential) == pytest.approx(1.0, abs=0.1)
     err = np.max(np.abs(r["energy_error"])) / (0.5 * 5200 * 4.0)
     assert err < 0.01
-    rigid = simulate(load_case(repo / "cases" / "rlv_all_legs.toml", ["simulation.end_time_s=0.002"]))
-    assert "pad_normal_deflection_1" not in rigid.channels
+
