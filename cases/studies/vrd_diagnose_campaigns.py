@@ -26,44 +26,85 @@ import shutil
 import time
 from pathlib import Path
 
-from flexland.api import diagnose, synth_campaign
+import dataclasses
+
+from flexland.api import diagnose, get_system, synth_campaign
+from flexland.validation import fit
 from flexland.validation.synth import SensorModel
 
 CASE = "vrd_flat"
+SPEC = get_system("vrd_lander")
 TRUTH = "reduced_rigid"
 CAUSE = "ground_compliance"
-# name -> (hidden soil overrides or None, sensor seed, gauge-gain errors)
+NOMINAL = {"soil.stiffness_n_m_delta": 7.0e4, "soil.damping_n_s_m": 700.0}  # the case's soil
+# The experiment. What makes the soil observable on this lander is not the leg stroke (k_eq
+# 1e4-3e5 moves the leg rotation by < 0.6 % NRMSE) nor the filtered pad impact alone (shaped by
+# the unknown anti-alias filters too) but the pad sinkage: it jumps within ~0.2 ms by about the
+# pad momentum / c_eq and relaxes with c_eq / k_eq (10 ms on the case's sand) to the
+# quasi-static N / k_eq^(1/delta), all slow enough for a 2 kHz gauge. The pad gauges (laser
+# displacement against the sand surface) are calibrated statically (gauge blocks), so their gain
+# is stated as known (1 % calibration scatter remains in the data); the pad load cells' and
+# accelerometer's gains stay nuisances. Drops from 0.45 / 0.30 m calibrate, 0.40 m validates
+# (impact speed 2.97 / 2.43 / 2.80 m/s: the jump scales with it, the plateau does not).
+KNOWN_GAIN = ("pad_sinkage_1", "pad_sinkage_2", "pad_sinkage_3")
+LOADS = ("contact_force_1", "contact_force_2", "contact_force_3")
+ROTATIONS = ("leg_rotation_1", "leg_rotation_2", "leg_rotation_3")
+# name -> (hidden soil overrides or None, sensor seed, SensorModel changes)
 CAMPAIGNS = {
+    "soil_soft": ({"soil.stiffness_n_m_delta": 1.0e4, "soil.damping_n_s_m": 150.0}, 12, {}),
     "soil_loose_d13": ({"soil.exponent": 1.3, "soil.stiffness_n_m_delta": 3.0e5,
                         "soil.damping_n_s_m": 60.0}, 11, {}),
-    "soil_soft": ({"soil.stiffness_n_m_delta": 1.0e4, "soil.damping_n_s_m": 150.0}, 12, {}),
     "soil_d15": ({"soil.exponent": 1.5, "soil.stiffness_n_m_delta": 1.0e6,
                   "soil.damping_n_s_m": 250.0}, 13, {}),
-    "soil_stiff_damped": ({"soil.stiffness_n_m_delta": 3.0e5, "soil.damping_n_s_m": 3000.0}, 14, {}),
+    "soil_stiff_damped": ({"soil.stiffness_n_m_delta": 3.0e5, "soil.damping_n_s_m": 2000.0}, 14, {}),
+    "soil_k_x2": ({"soil.stiffness_n_m_delta": 1.4e5, "soil.damping_n_s_m": 700.0}, 15, {}),
+    "soil_small": ({"soil.stiffness_n_m_delta": 7.7e4, "soil.damping_n_s_m": 630.0}, 16, {}),
     "null_a": (None, 21, {}),
     "null_b": (None, 22, {}),
-    "null_gain": (None, 23, {"contact_force_1": 1.06, "contact_force_2": 1.06, "contact_force_3": 1.06}),
+    "null_gain_loads": (None, 23, {"gain_errors": {c: 1.06 for c in LOADS}}),
+    "null_slow_filters": (None, 24, {"lowpass_hz_range": (600.0, 1200.0)}),
+    "null_noisy": (None, 25, {"noise_rel": 0.025}),
+    "null_mixed": (None, 26, {"gain_errors": {"accel": 0.93, **{c: 1.03 for c in ROTATIONS}},
+                              "pre_trigger_s_range": (0.06, 0.1)}),
 }
-# CI size (tests/validation/test_vrd_diagnosis.py): one calibrate and one validate run, and a
-# looser sand than the study's (c_eq 25 N s/m: pad-load NRMSE 36 % against the nominal soil):
-# with soil_loose_d13's sand one calibrate run gave gains of 11-19 % < 20 % (missed)
-CI = {"ci_soil": ({"soil.exponent": 1.3, "soil.stiffness_n_m_delta": 3.0e5, "soil.damping_n_s_m": 25.0},
-                  51, {}),
+# CI size (tests/validation/test_vrd_diagnosis.py): one calibrate and one validate run
+# and a window of 0.05 s (the sinkage relaxation, c_eq / k_eq = 10 ms, and the first half of the
+# stroke; CPU), stated in the campaign's [analysis] table
+CI = {"ci_soil": ({"soil.stiffness_n_m_delta": 3.5e4, "soil.damping_n_s_m": 350.0}, 51, {}),
       "ci_null": (None, 52, {})}
-SMOKE = ("soil_loose_d13", "null_a")
-N_RUNS = 4
-RECORD_S = 0.25  # after touchdown: the diagnosis window is 0.12 s (SystemSpec.record)
+CI_WINDOW_S = 0.05
+SMOKE = ("soil_k_x2", "null_a")
+N_RUNS = 3
+# The data acquisition: an impact test samples at 5 kHz behind 1.0-2.2 kHz anti-alias filters
+# (cut-off per channel unknown to the diagnosis). At 2 kHz behind 300-800 Hz the filters' group
+# delays (0.28-0.75 ms, one per channel) alone leave 1.6-2.8 % NRMSE on the pad sinkage of a
+# nominal-soil campaign (its 0.2 ms jump and 10 ms relaxation), more than the soil differences
+# a few sigma above noise; at 5 kHz the delays are 0.10-0.23 ms.
+SENSORS = {"sample_hz": 5000.0, "lowpass_hz_range": (1000.0, 2200.0),
+           "record_s": 0.2}  # after touchdown: the diagnosis window is 0.12 s (SystemSpec.record)
+FIT_STEP_S = SPEC.record.fit_step_s  # 2.5e-5 s: see the system's record window
+STUDY_MAX_NFEV = 8  # least-squares iterations per start (the shared default 20; CPU)
 
 
 def make_campaign(name: str, out: Path) -> Path:
     ci = name in CI
-    hidden, seed, gain_errors = (CI if ci else CAMPAIGNS)[name]
+    hidden, seed, changes = (CI if ci else CAMPAIGNS)[name]
     d = out / "campaigns" / name
     if d.exists():
         shutil.rmtree(d)
-    sensor = SensorModel(record_s=0.2 if ci else RECORD_S, gain_errors=dict(gain_errors))
-    return synth_campaign(CASE, d, params=dict(hidden or {}), seed=seed, n_runs=2 if ci else N_RUNS,
-                          sensor=sensor, variant=TRUTH)
+    sensor = SensorModel(**{**SENSORS, **changes})
+    synth_campaign(CASE, d, params=dict(hidden or {}), seed=seed, n_runs=2 if ci else N_RUNS,
+                   sensor=sensor, variant=TRUTH)
+    toml = (d / "campaign.toml").read_text()
+    # the fit model's integration step as a run condition: the evaluator integrates at the
+    # coarser of the case's step (5e-5 s) and the system's fit step (SystemSpec.record)
+    toml = toml.replace("[run.condition]\n", f'[run.condition]\n"simulation.step_s" = {FIT_STEP_S!r}\n')
+    (d / "campaign.toml").write_text(toml)
+    with open(d / "campaign.toml", "a") as f:  # what the test engineer states about the sensors
+        f.write("[sensors]\n" + "".join(f"{c} = {{gain_known = true}}\n" for c in KNOWN_GAIN))
+        if ci:
+            f.write(f"\n[analysis]\nwindow_s = {CI_WINDOW_S!r}\n")
+    return d
 
 
 def main(argv=None) -> int:
@@ -77,7 +118,10 @@ def main(argv=None) -> int:
                     "already written under OUT/diagnosis (e.g. after an interrupted study)")
     ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
                     f"diagnosed with {CAUSE} alone")
+    ap.add_argument("--max-nfev", type=int, default=STUDY_MAX_NFEV)
     args = ap.parse_args(argv)
+    full = fit.settings_for  # settings travel to the worker processes as an argument
+    fit.settings_for = lambda camp: dataclasses.replace(full(camp), max_nfev=args.max_nfev)
     out = Path(args.out)
     names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
     fname = "vrd_diagnosis_ci.json" if args.ci else "vrd_diagnosis_smoke.json" if args.smoke else "vrd_diagnosis.json"

@@ -281,6 +281,10 @@ CHANNELS = (
                 measured=True, display=("pad-soil force [N]", 1.0)),
     ChannelSpec("contact_force_lowpass", "N", "contact_force through the output.lowpass_hz low-pass",
                 count=N_LEGS, display=("pad-soil force [N]", 1.0)),
+    ChannelSpec("pad_sinkage", "m", "depth of leg i's pad (its lowest point) below the undisturbed "
+                "sand surface, 0 out of contact: a pad displacement gauge (laser or LVDT against the "
+                "surface; what soil stiffness and damping set, slowly, over the stroke)", count=N_LEGS,
+                measured=True, display=("pad sinkage [mm]", 1e3)),
     ChannelSpec("friction_force", "N", "tangential pad-soil force magnitude of leg i (eq 12)",
                 count=N_LEGS),
     ChannelSpec("ratchet_lock", "rad", "lock angle of the ratchet of leg i (last tooth passed)",
@@ -377,9 +381,13 @@ SYSTEM = SystemSpec(
                  "elastomer_hysteresis": "no elastomer element"},
     mode_count_key="leg.n_modes",
     mode_count_max_key="leg.reduction_modes",
-    # diagnosis compares the first stroke, touchdown to the ratchet catch (~0.12 s at 0.30-0.45 m):
-    # the catch and the lift-off after it move by 10 % of the accel range between exudyn steps of
-    # 1e-4 and 2.5e-5 s, the first stroke by < 0.5 %; 5e-5 s resolves the pad impact (m_leg / c_eq
-    # = 53 us): at 1e-4 s the rigid model misses its own converged first stroke by 1.2-1.8 % NRMSE
-    record=RecordWindow(window_s=0.12, fit_step_s=5e-5),
+    # diagnosis compares the first stroke, touchdown to just after the ratchet catch (the largest
+    # rotation at 0.074 / 0.091 / 0.099 s after 0.30 / 0.40 / 0.45 m drops): the pad lift-off
+    # after it (~0.12-0.13 s) moves by 10 % of the accel range between exudyn steps of 1e-4 and
+    # 2.5e-5 s, and by 9 % (accel) / 5 % (sinkage) NRMSE between exudyn and the Radau truth over
+    # 0.13 s; over 0.09 s they agree within 0.3 % (accel), 0.7 % (rotation), 0.4 % (pad load). The fit step resolves the pad impact (m_leg /
+    # c_eq = 53 us): the pad sinkage jumps to ~0.18 mm within 0.2 ms, then relaxes to N / k_eq with
+    # c_eq / k_eq = 10 ms; the exudyn rigid model overshoots that jump by 12 % at 5e-5 s (sinkage
+    # NRMSE 2.4 % against the Radau truth, 150 Hz), 0.5 % at 2.5e-5 s, 0.1 % at 1.25e-5 s
+    record=RecordWindow(window_s=0.09, fit_step_s=2.5e-5),
 )

@@ -2,12 +2,14 @@
 
 The truth of the diagnosis campaigns is the scipy ``reduced_rigid`` model (the rigid multibody
 lander reduced by its flat-ground symmetry, another formulation and integrator than the exudyn
-fit model). Its premise: on the case's own soil it reproduces the exudyn rigid model over the
-diagnosis window, and a soil other than the case's moves the channels well beyond that.
+fit model). Its premises: on the case's own soil it reproduces the exudyn rigid model over the
+diagnosis window (at the system's fit step), and a soil other than the case's moves the pad
+sinkage (the measured channel that carries the soil) far beyond that, the leg stroke hardly.
 Then `flexland diagnose` (shared, unchanged) on the committed CI campaigns (made by
-cases/studies/vrd_diagnose_campaigns.py --ci): a loose-sand campaign names ground_compliance and
-recovers the soil damping; a nominal-soil campaign names nothing. The full confusion study
-(4 effect, 3 null campaigns, all applicable causes) is cases/studies/results/vrd_diagnosis/.
+cases/studies/vrd_diagnose_campaigns.py --ci): a half-stiff, half-damped sand names
+ground_compliance and recovers k_eq and c_eq; a nominal-soil campaign names nothing. The full
+confusion study (6 effect, 6 null campaigns, all applicable causes) is
+cases/studies/results/vrd_diagnosis/.
 """
 from __future__ import annotations
 
@@ -27,12 +29,13 @@ SPEC = get_system("vrd_lander")
 ACCEL = SPEC.role("accel")
 FORCE = SPEC.role("contact_force")
 ROTATION = SPEC.family("leg_rotation")[0]
-LOOSE = {"soil.exponent": 1.3, "soil.stiffness_n_m_delta": 3.0e5, "soil.damping_n_s_m": 60.0}
+SINKAGE = SPEC.family("pad_sinkage")[0]
+HALF = {"soil.stiffness_n_m_delta": 3.5e4, "soil.damping_n_s_m": 350.0}  # ci_soil's hidden sand
 
 
 def _run(model, engine, extra=None):
-    ov = {"simulation.end_time_s": SPEC.record.window_s + 0.01, "simulation.step_s": 5e-5,
-          "simulation.output_step_s": 1e-4, **(extra or {})}
+    ov = {"simulation.end_time_s": SPEC.record.window_s + 0.01, "simulation.step_s": SPEC.record.fit_step_s,
+          "simulation.output_step_s": 5e-5, **(extra or {})}
     return simulate(load_case(SPEC.default_case, ov), model=model, engine=engine)
 
 
@@ -40,9 +43,9 @@ def _nrmse(a, b) -> dict:
     out = {}
     t = np.asarray(a.time_s)
     sel = t <= SPEC.record.window_s
-    for ch in (ACCEL, ROTATION, FORCE):
-        fa = align.lowpass(a.channels[ch], 1e4, 150.0)[sel]
-        fb = align.lowpass(b.channels[ch], 1e4, 150.0)[sel]
+    for ch in (ACCEL, ROTATION, FORCE, SINKAGE):
+        fa = align.lowpass(a.channels[ch], 2e4, 150.0)[sel]
+        fb = align.lowpass(b.channels[ch], 2e4, 150.0)[sel]
         out[ch] = float(np.sqrt(np.mean((fa - fb) ** 2)) / np.ptp(fb))
     return out
 
@@ -54,44 +57,45 @@ def truth_nominal():
 
 def test_reduced_truth_reproduces_rigid_multibody_first_stroke(truth_nominal):
     e = _nrmse(_run("rigid", "exudyn"), truth_nominal)
-    assert max(e.values()) < 0.01, e  # measured 0.2-0.4 %
+    assert max(e.values()) < 0.01, e  # measured 0.2-0.7 % (sinkage 0.6 %; 2.4 % at 5e-5 s)
     th = np.degrees(np.max(truth_nominal.channels[ROTATION]))
     assert 29.0 < th < 31.0  # the case's calibrated ~30 deg stroke
     en = truth_nominal.channels["energy_error"]
     assert np.max(np.abs(en)) < 1e-6 * SPEC.impact_energy_j(load_case(SPEC.default_case))
 
 
-def test_loose_sand_moves_the_pad_load_beyond_the_model_error(truth_nominal):
-    e = _nrmse(_run("reduced_rigid", "scipy", LOOSE), truth_nominal)
-    assert e[FORCE] > 0.05, e  # measured 14 %: the soil shows in the pad load ...
-    assert e[ROTATION] < 0.02, e  # ... hardly in the leg stroke
+def test_soil_shows_in_the_pad_sinkage_not_in_the_stroke(truth_nominal):
+    e = _nrmse(_run("reduced_rigid", "scipy", HALF), truth_nominal)
+    assert e[SINKAGE] > 0.2, e  # the sinkage almost doubles ...
+    assert e[ROTATION] < 0.01, e  # ... the leg stroke hardly moves
+    sink = _run("reduced_rigid", "scipy", HALF).channels[SINKAGE]
+    # quasi-static end of the relaxation: N / k_eq with the pad load N
+    t = np.asarray(truth_nominal.time_s)
+    i = int(np.searchsorted(t, 0.06))
+    load = truth_nominal.channels[FORCE][i]
+    assert truth_nominal.channels[SINKAGE][i] == pytest.approx(load / 7.0e4, rel=0.1)
+    assert sink[i] > 1.6 * truth_nominal.channels[SINKAGE][i]
 
 
-SMOKE_NFEV = 6  # least-squares iterations per start at smoke size (the study uses 20)
+CI_NFEV, CI_STARTS = 5, 1  # least-squares iterations and starts at CI size (the study: 8, 2)
 
 
 @pytest.fixture
-def smoke_fit(monkeypatch):
+def ci_fit(monkeypatch):
     full = fit.settings_for
-    monkeypatch.setattr(fit, "settings_for", lambda camp: dataclasses.replace(full(camp), max_nfev=SMOKE_NFEV))
+    monkeypatch.setattr(fit, "settings_for", lambda camp: dataclasses.replace(
+        full(camp), max_nfev=CI_NFEV, n_starts=CI_STARTS))
 
 
-@pytest.mark.parametrize("name,expected", [
-    ("ci_soil", "ground_compliance"),
-    pytest.param("ci_null", None, marks=pytest.mark.xfail(strict=True, reason=(
-        "known false positive (issue 12 item 6 open): under the noise-corrected gain of issue 15 "
-        "the soil fit absorbs the 0.2-0.4 % truth/fit model-form difference plus the unknown "
-        "sensor filters of the impact transient: validate error 1.42 %, plain reduction 17 % "
-        "(< 20 %), beyond-noise reduction 31 % (> 20 %). The null thresholds were derived on "
-        "the drop rig only."))),
-])
-def test_diagnose_names_ground_compliance_only_on_a_soft_soil(tmp_path, smoke_fit, name, expected):
+@pytest.mark.parametrize("name,expected", [("ci_soil", "ground_compliance"), ("ci_null", None)])
+def test_diagnose_names_ground_compliance_only_on_another_soil(tmp_path, ci_fit, name, expected):
     doc = diagnose(CAMPAIGNS / name, tmp_path, workers=1, causes=["ground_compliance"],
                    report=False, quiet=True)
     assert doc["cause"] == expected, doc["decision"]["reason"]
     if expected:
         assert doc["gain"] > 0.2
-        c = doc["ranking"][0]["params"]["soil.damping_n_s_m"]
-        assert 12.0 < c < 50.0  # hidden c_eq 25 N s/m (the case has 700)
+        p = doc["ranking"][0]["params"]
+        assert p["soil.stiffness_n_m_delta"] == pytest.approx(HALF["soil.stiffness_n_m_delta"], rel=0.3)
+        assert p["soil.damping_n_s_m"] == pytest.approx(HALF["soil.damping_n_s_m"], rel=0.3)
     saved = json.loads((tmp_path / "diagnosis.json").read_text())
     assert saved["cause"] == expected

@@ -74,6 +74,7 @@ def channels_from_sensors(mbs, case: sysdef.VrdCase, handles, sens):
         chans[f"vrd_torque_{n}"] = torque(theta)
         chans[f"contact_force_{n}"] = normal
         chans[f"friction_force_{n}"] = np.hypot(f[0], f[1])
+        chans[f"pad_sinkage_{n}"] = np.maximum(pen, 0.0)
         potential = potential + vrd_potential(theta) + soil_law.stop_energy_j(theta, 0.0, stop) \
             + soil_law.elastic_energy_j(pen, sp)
         power = power + ((normal - soil_law.elastic_force_n(pen, sp)) * (-vel[:, 2])

@@ -163,5 +163,5 @@ def channels(case, model, t, y, f, forces, p) -> dict:
                  + soil_law.stop_energy_j(th, 0.0, p["stop"]) + soil_law.elastic_energy_j(pen, p["soil"]))
     height = z - case.structure.joint_height_m
     return vrd_reduced.symmetric_channels(case, t, acc, normal, friction, torque, th, height, zd,
-                                          kinetic, potential, dissipated)
+                                          kinetic, potential, dissipated, pen)
 

@@ -169,11 +169,11 @@ def channels(case, t, y, locks, f, forces, p) -> dict:
     if p["ratchet_on"]:
         potential = potential + soil_law.stop_energy_j(th, locks, p["ratchet"].stop)
     return symmetric_channels(case, t, acc, normal, friction, torque, th, z, zd,
-                              kinetic, potential, dissipated)
+                              kinetic, potential, dissipated, pen)
 
 
 def symmetric_channels(case, t, acc, normal, friction, torque, th, height, zd,
-                       kinetic, potential, dissipated) -> dict:
+                       kinetic, potential, dissipated, penetration) -> dict:
     """The system's channels of a symmetric (all legs alike) solution: per-leg families
     repeat one leg's values; energies of one leg's share times the leg count."""
     k3 = float(sysdef.N_LEGS)
@@ -187,6 +187,7 @@ def symmetric_channels(case, t, acc, normal, friction, torque, th, height, zd,
         out[f"contact_force_{i}"] = normal
         out[f"contact_force_lowpass_{i}"] = normal_lp
         out[f"friction_force_{i}"] = friction
+        out[f"pad_sinkage_{i}"] = np.maximum(penetration, 0.0)
     out["structure_height"] = height
     out["structure_vertical_velocity"] = zd
     out["energy_kinetic"] = k3 * kinetic
