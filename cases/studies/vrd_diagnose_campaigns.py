@@ -5,28 +5,30 @@ Synthetic drop campaigns of ``cases/vrd_flat.toml`` come from an independent tru
 engine scipy, model ``reduced_rigid`` (flexland/engine/scipy_ref/vrd_reduced.py: the rigid
 multibody lander reduced by its flat-ground symmetry to two Lagrange coordinates, Radau,
 ratchet teeth as root-finding events), never the exudyn fit model. The *effect* campaigns hide
-a soil other than the case's (k_eq, c_eq and, in some, the exponent delta, which the catalog's
-``ground_compliance`` does not fit: it fits k_eq and c_eq at delta = 1); the *null* campaigns
-keep the case's soil (one with a 6 % gauge-gain error on the pad load cells, a sensor artefact
-the diagnosis must not call a cause). Sensors (flexland.validation.synth, seeded): causal
-Butterworth anti-alias at an unknown 300-800 Hz, 2 kHz, gain N(1, 1 %), 1 % noise, unknown
-pre-trigger. Runs: drop heights 0.45 / 0.30 m calibrate, 0.40 / 0.35 m validate (the system's
-``campaign_conditions``; flat ground only: the reduced truth needs the symmetry).
+a soil other than the case's (k_eq, c_eq and, in two, the exponent delta, which the catalog's
+``ground_compliance`` does not fit: it fits k_eq and c_eq in log space at delta = 1, the
+case's); the *null* campaigns keep the case's soil under other sensor chains (seeds, a 6 %
+gauge-gain error on the pad load cells, slower anti-alias filters, 2.5x the noise, accel and
+encoder gain errors with a longer pre-trigger): sensor artefacts the diagnosis must not call a
+cause. Sensors (flexland.validation.synth, seeded): causal Butterworth anti-alias at an
+unknown cut-off, gain N(1, 1 %), 1 % noise, unknown pre-trigger; the experiment design (which
+channels, which rate, which gains are known, which drops) is explained at ``KNOWN_GAIN`` and
+``SENSORS`` below. Flat ground only: the reduced truth needs the symmetry.
 
     python cases/studies/vrd_diagnose_campaigns.py --out cases/studies/results/vrd_diagnosis [--smoke]
 
-writes ``campaigns/<name>/`` (campaign.toml, run CSVs, truth.json), ``diagnosis/<name>.json``
-and ``vrd_diagnosis.json`` (confusion summary + one row per campaign).
+writes ``campaigns/<name>/`` (campaign.toml, run CSVs, truth.json), ``diagnosis/<name>/``
+and ``vrd_diagnosis.json`` + ``vrd_diagnosis.md`` (confusion table, one row per campaign).
+``--ci`` makes the two CI campaigns (tests/validation/test_vrd_diagnosis.py).
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import shutil
 import time
 from pathlib import Path
-
-import dataclasses
 
 from flexland.api import diagnose, get_system, synth_campaign
 from flexland.validation import fit
@@ -44,8 +46,8 @@ NOMINAL = {"soil.stiffness_n_m_delta": 7.0e4, "soil.damping_n_s_m": 700.0}  # th
 # quasi-static N / k_eq^(1/delta), all slow enough for a 2 kHz gauge. The pad gauges (laser
 # displacement against the sand surface) are calibrated statically (gauge blocks), so their gain
 # is stated as known (1 % calibration scatter remains in the data); the pad load cells' and
-# accelerometer's gains stay nuisances. Drops from 0.45 / 0.30 m calibrate, 0.40 m validates
-# (impact speed 2.97 / 2.43 / 2.80 m/s: the jump scales with it, the plateau does not).
+# accelerometer's gains stay nuisances. A drop from 0.45 m calibrates, one from 0.30 m validates
+# (impact speed 2.97 / 2.43 m/s: the jump scales with it, the plateau does not).
 KNOWN_GAIN = ("pad_sinkage_1", "pad_sinkage_2", "pad_sinkage_3")
 LOADS = ("contact_force_1", "contact_force_2", "contact_force_3")
 ROTATIONS = ("leg_rotation_1", "leg_rotation_2", "leg_rotation_3")
@@ -74,7 +76,7 @@ CI = {"ci_soil": ({"soil.stiffness_n_m_delta": 3.5e4, "soil.damping_n_s_m": 350.
       "ci_null": (None, 52, {})}
 CI_WINDOW_S = 0.05
 SMOKE = ("soil_k_x2", "null_a")
-N_RUNS = 3
+N_RUNS = 2  # 0.45 m calibrates, 0.30 m validates (CPU: a third run doubled the fit cost)
 # The data acquisition: an impact test samples at 5 kHz behind 1.0-2.2 kHz anti-alias filters
 # (cut-off per channel unknown to the diagnosis). At 2 kHz behind 300-800 Hz the filters' group
 # delays (0.28-0.75 ms, one per channel) alone leave 1.6-2.8 % NRMSE on the pad sinkage of a
@@ -83,7 +85,7 @@ N_RUNS = 3
 SENSORS = {"sample_hz": 5000.0, "lowpass_hz_range": (1000.0, 2200.0),
            "record_s": 0.2}  # after touchdown: the diagnosis window is 0.12 s (SystemSpec.record)
 FIT_STEP_S = SPEC.record.fit_step_s  # 2.5e-5 s: see the system's record window
-STUDY_MAX_NFEV = 8  # least-squares iterations per start (the shared default 20; CPU)
+STUDY_MAX_NFEV, STUDY_STARTS = 8, 1  # least-squares iterations and starts (shared defaults 20, 2; CPU)
 
 
 def make_campaign(name: str, out: Path) -> Path:
@@ -119,9 +121,11 @@ def main(argv=None) -> int:
     ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
                     f"diagnosed with {CAUSE} alone")
     ap.add_argument("--max-nfev", type=int, default=STUDY_MAX_NFEV)
+    ap.add_argument("--report", action="store_true", help="also write report.md + figures per diagnosis")
     args = ap.parse_args(argv)
     full = fit.settings_for  # settings travel to the worker processes as an argument
-    fit.settings_for = lambda camp: dataclasses.replace(full(camp), max_nfev=args.max_nfev)
+    fit.settings_for = lambda camp: dataclasses.replace(full(camp), max_nfev=args.max_nfev,
+                                                                  n_starts=STUDY_STARTS)
     out = Path(args.out)
     names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
     fname = "vrd_diagnosis_ci.json" if args.ci else "vrd_diagnosis_smoke.json" if args.smoke else "vrd_diagnosis.json"
@@ -140,7 +144,8 @@ def main(argv=None) -> int:
         t_synth = time.perf_counter() - t0
         if dd.exists():
             shutil.rmtree(dd)
-        doc = diagnose(d, dd, workers=args.workers, iso=False, causes=[CAUSE] if args.ci else None)
+        doc = diagnose(d, dd, workers=args.workers, iso=False, causes=[CAUSE] if args.ci else None,
+                       report=args.report)
         rows.append(row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], t_synth))
         print(json.dumps(rows[-1]), flush=True)
         write_summary(out / fname, rows)  # after every campaign: a partial study keeps its rows
@@ -151,12 +156,17 @@ def main(argv=None) -> int:
 def row(name: str, doc: dict, hidden, t_synth) -> dict:
     rank = {e["cause"]: e for e in doc["ranking"]}
     gc = rank.get(CAUSE, {})
+    changes = (CI if name in CI else CAMPAIGNS)[name][2]
     return {"campaign": name, "hidden": CAUSE if hidden else None, "truth_soil": hidden,
-            "named": doc["cause"], "gain": doc["gain"], "reason": doc["decision"]["reason"],
+            "sensor_changes": {k: v if not isinstance(v, tuple) else list(v) for k, v in changes.items()},
+            "named": doc["cause"], "gain": doc["gain"], "gain_raw": doc.get("gain_raw"),
+            "reason": doc["decision"]["reason"],
             "baseline_validate_error": doc["baseline"]["validate_error"],
             "extended_validate_error": doc["extended"]["validate_error"],
             "ground_compliance": {"params": gc.get("params"), "score": gc.get("score"),
-                                  "delta_bic": gc.get("delta_bic")},
+                                  "score_raw": gc.get("score_raw"), "delta_bic": gc.get("delta_bic"),
+                                  "validate_error": gc.get("validate_error"),
+                                  "at_bound": gc.get("at_bound")},
             "ranking": [[e["cause"], round(e["score"], 3), round(e["delta_bic"], 1)]
                         for e in doc["ranking"]],
             "artefact_score": doc["artefacts"][0]["score"] if doc["artefacts"] else None,
@@ -171,9 +181,56 @@ def write_summary(path: Path, rows: list) -> dict:
                "wrong_cause": sum(r["named"] not in (None, r["hidden"]) for r in effect),
                "missed": sum(r["named"] is None for r in effect),
                "false_alarms": sum(r["named"] is not None for r in null), "n_null": len(null),
-               "truth_model": f"scipy {TRUTH}", "fit_model": "exudyn rigid", "case": CASE}
+               "truth_model": f"scipy {TRUTH}", "fit_model": "exudyn rigid", "case": CASE,
+               "sensors": {k: list(v) if isinstance(v, tuple) else v for k, v in SENSORS.items()},
+               "known_gain": list(KNOWN_GAIN), "fit_step_s": FIT_STEP_S, "n_runs": N_RUNS,
+               "max_nfev": STUDY_MAX_NFEV, "n_starts": STUDY_STARTS}
     path.write_text(json.dumps({"summary": summary, "campaigns": rows}, indent=2) + "\n")
+    path.with_suffix(".md").write_text(markdown(summary, rows))
     return summary
+
+
+def _soil(hidden) -> str:
+    if not hidden:
+        return "case (7e4, 1, 700)"
+    h = {**NOMINAL, "soil.exponent": 1.0, **hidden}
+    return f"{h['soil.stiffness_n_m_delta']:.3g}, {h['soil.exponent']:g}, {h['soil.damping_n_s_m']:.3g}"
+
+
+def markdown(summary: dict, rows: list) -> str:
+    """The confusion table and one line per campaign (generated: do not edit)."""
+    s = summary
+    other_null = sum(r["named"] is not None and r["named"] != CAUSE for r in rows if not r["hidden"])
+    gc_null = sum(r["named"] == CAUSE for r in rows if not r["hidden"])
+    lines = [f"# VRD soil diagnosis: {s['n_effect']} effect + {s['n_null']} null campaigns "
+             f"(generated by cases/studies/vrd_diagnose_campaigns.py)", "",
+             f"Truth {s['truth_model']}, fit {s['fit_model']}, case {s['case']}, {s['n_runs']} runs "
+             f"per campaign (a 0.45 m drop calibrates, a 0.30 m drop validates).", "",
+             "| truth \\ named | ground_compliance | another cause | null |", "|---|---|---|---|",
+             f"| soil other than the case's ({s['n_effect']}) | {s['correct']} | {s['wrong_cause']} | {s['missed']} |",
+             f"| case soil, nuisance sensors ({s['n_null']}) | {gc_null} | {other_null} | "
+             f"{s['n_null'] - s['false_alarms']} |", "",
+             "| campaign | hidden k, delta, c | sensor changes | named | gain (raw) | validate base -> ext "
+             "| fitted k, c (/ hidden) | dBIC | diagnose s |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        gc = r["ground_compliance"]
+        p = gc.get("params") or {}
+        k, c = p.get("soil.stiffness_n_m_delta"), p.get("soil.damping_n_s_m")
+        h = {**NOMINAL, **(r["truth_soil"] or {})}
+        fitted = (f"{k:.3g}, {c:.3g} ({k / h['soil.stiffness_n_m_delta']:.2f}, "
+                  f"{c / h['soil.damping_n_s_m']:.2f})") if k else "-"
+        ext = r["extended_validate_error"]
+        sc = ", ".join(f"{a}={b}" for a, b in r["sensor_changes"].items()) or "-"
+        gain = f"{r['gain']:.2f} ({r['gain_raw']:.2f})" if r["named"] else \
+            f"{gc.get('score') or 0:.2f} ({gc.get('score_raw') or 0:.2f}) gc"
+        lines.append(f"| {r['campaign']} | {_soil(r['truth_soil'])} | {sc} | {r['named'] or 'null'} | {gain} "
+                     f"| {r['baseline_validate_error']:.4f} -> "
+                     f"{(gc.get('validate_error') or ext):.4f} | {fitted} | {gc.get('delta_bic') or 0:+.0f} "
+                     f"| {r['diagnose_s']:.0f} |")
+    lines += ["", "gain: relative reduction of the validate error beyond noise (raw: of the plain NRMSE); "
+              "for unnamed campaigns the ground_compliance fit's ('gc'). fitted k, c: the "
+              "ground_compliance fit (delta fixed at 1) and its ratio to the hidden values.", ""]
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
