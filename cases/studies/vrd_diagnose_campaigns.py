@@ -61,6 +61,7 @@ CAMPAIGNS = {
     "soil_stiff_damped": ({"soil.stiffness_n_m_delta": 3.0e5, "soil.damping_n_s_m": 2000.0}, 14, {}),
     "soil_k_x2": ({"soil.stiffness_n_m_delta": 1.4e5, "soil.damping_n_s_m": 700.0}, 15, {}),
     "soil_small": ({"soil.stiffness_n_m_delta": 7.7e4, "soil.damping_n_s_m": 630.0}, 16, {}),
+    "soil_tiny": ({"soil.stiffness_n_m_delta": 7.35e4, "soil.damping_n_s_m": 665.0}, 17, {}),
     "null_a": (None, 21, {}),
     "null_b": (None, 22, {}),
     "null_gain_loads": (None, 23, {"gain_errors": {c: 1.06 for c in LOADS}}),
@@ -122,7 +123,11 @@ def main(argv=None) -> int:
                     f"diagnosed with {CAUSE} alone")
     ap.add_argument("--max-nfev", type=int, default=STUDY_MAX_NFEV)
     ap.add_argument("--report", action="store_true", help="also write report.md + figures per diagnosis")
+    ap.add_argument("--observability", action="store_true", help="only write OUT/observability.json")
     args = ap.parse_args(argv)
+    if args.observability:
+        print(json.dumps(observability(Path(args.out)), indent=1))
+        return 0
     full = fit.settings_for  # settings travel to the worker processes as an argument
     fit.settings_for = lambda camp: dataclasses.replace(full(camp), max_nfev=args.max_nfev,
                                                                   n_starts=STUDY_STARTS)
@@ -151,6 +156,41 @@ def main(argv=None) -> int:
         write_summary(out / fname, rows)  # after every campaign: a partial study keeps its rows
     print(json.dumps(write_summary(out / fname, rows)))
     return 0
+
+
+def observability(out: Path) -> dict:
+    """What each soil moves, channel by channel (noise-free truth against the nominal truth),
+    and what separates the fit model from the truth on the nominal soil (exudyn rigid at the
+    fit step and at the case's step): NRMSE over the diagnosis window, 150 Hz zero phase."""
+    import numpy as np
+
+    from flexland.api import load_case, simulate
+    from flexland.validation import align
+
+    chans = ("accel", "leg_rotation_1", "contact_force_1", "pad_sinkage_1")
+    w = SPEC.record.window_s
+
+    def run(model, engine, extra, step=FIT_STEP_S):
+        ov = {"simulation.end_time_s": w + 0.01, "simulation.step_s": step,
+              "simulation.output_step_s": 5e-5, "drop.height_m": 0.45, **extra}
+        return simulate(load_case(CASE, ov), model=model, engine=engine)
+
+    def nrmse(a, b):
+        sel = np.asarray(b.time_s) <= w
+        return {c: round(float(np.sqrt(np.mean((align.lowpass(a.channels[c], 2e4, 150.0)[sel]
+                                                 - align.lowpass(b.channels[c], 2e4, 150.0)[sel]) ** 2))
+                               / np.ptp(align.lowpass(b.channels[c], 2e4, 150.0)[sel])), 4) for c in chans}
+
+    nominal = run(TRUTH, "scipy", {})
+    doc = {"window_s": w, "drop_height_m": 0.45, "definition": " ".join(observability.__doc__.split()),
+           "fit_vs_truth": {f"exudyn rigid, step {FIT_STEP_S:g} s": nrmse(run("rigid", "exudyn", {}), nominal),
+                            "exudyn rigid, step 5e-05 s": nrmse(run("rigid", "exudyn", {}, 5e-5), nominal)},
+           "soil_vs_nominal": {}}
+    for name, (hidden, _, _) in {**CAMPAIGNS, **CI}.items():
+        if hidden:
+            doc["soil_vs_nominal"][name] = nrmse(run(TRUTH, "scipy", hidden), nominal)
+    (out / "observability.json").write_text(json.dumps(doc, indent=2) + "\n")
+    return doc
 
 
 def row(name: str, doc: dict, hidden, t_synth) -> dict:
