@@ -124,6 +124,8 @@ def main(argv=None) -> int:
     ap.add_argument("--max-nfev", type=int, default=STUDY_MAX_NFEV)
     ap.add_argument("--report", action="store_true", help="also write report.md + figures per diagnosis")
     ap.add_argument("--observability", action="store_true", help="only write OUT/observability.json")
+    ap.add_argument("--causes", nargs="*", help="restrict the diagnosis to these cause ids (default: all "
+                    "the system declares)")
     args = ap.parse_args(argv)
     if args.observability:
         print(json.dumps(observability(Path(args.out)), indent=1))
@@ -149,7 +151,7 @@ def main(argv=None) -> int:
         t_synth = time.perf_counter() - t0
         if dd.exists():
             shutil.rmtree(dd)
-        doc = diagnose(d, dd, workers=args.workers, iso=False, causes=[CAUSE] if args.ci else None,
+        doc = diagnose(d, dd, workers=args.workers, iso=False, causes=[CAUSE] if args.ci else args.causes,
                        report=args.report)
         rows.append(row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], t_synth))
         print(json.dumps(rows[-1]), flush=True)

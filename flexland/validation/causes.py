@@ -173,6 +173,9 @@ def combined(causes) -> Cause:
     """Several causes fitted together: the union of their parameters and overrides (all on
     the same model)."""
     models = {c.model for c in causes}
+    switches = {c.model for c in causes if not c.params and c.model != Cause.model}
+    if len(models) != 1 and len(switches) == 1 and models - switches == {Cause.model}:
+        models = switches  # a model switch (e.g. flexible legs) with the others' overrides on it
     if len(models) != 1:
         raise ValueError(f"causes {[c.id for c in causes]} need different models: {models}")
 

@@ -99,3 +99,20 @@ def test_diagnose_names_ground_compliance_only_on_another_soil(tmp_path, ci_fit,
         assert p["soil.damping_n_s_m"] == pytest.approx(HALF["soil.damping_n_s_m"], rel=0.3)
     saved = json.loads((tmp_path / "diagnosis.json").read_text())
     assert saved["cause"] == expected
+
+
+def test_a_model_switch_pairs_with_a_parametrised_cause():
+    """The two-cause fit of ground_compliance with structural_flexibility (a switch to the
+    flexible model, no parameters) is the flexible model on the fitted soil (it raised before:
+    'need different models')."""
+    from flexland.validation.causes import cause_from_key
+
+    pair = cause_from_key((("ground_compliance", 0), ("structural_flexibility", 0)), SPEC.name)
+    assert pair.model == "flexible"
+    assert [p.name for p in pair.params] == ["soil.stiffness_n_m_delta", "soil.damping_n_s_m"]
+    case = load_case(SPEC.default_case)
+    assert pair.overrides(case, {"soil.stiffness_n_m_delta": 2e4, "soil.damping_n_s_m": 300.0}) == {
+        "soil.stiffness_n_m_delta": 2e4, "soil.damping_n_s_m": 300.0}
+    with pytest.raises(ValueError):  # two parametrised causes of different models still refuse
+        from flexland.validation.causes import combined
+        combined([dataclasses.replace(pair, model="a"), dataclasses.replace(pair, model="b")])
