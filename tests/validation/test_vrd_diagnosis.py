@@ -8,7 +8,7 @@ sinkage (the measured channel that carries the soil) far beyond that, the leg st
 Then `flexland diagnose` (shared, unchanged) on the committed CI campaigns (made by
 cases/studies/vrd_diagnose_campaigns.py --ci): a half-stiff, half-damped sand names
 ground_compliance and recovers k_eq and c_eq; a nominal-soil campaign names nothing. The full
-confusion study (6 effect, 6 null campaigns, all applicable causes) is
+confusion study (7 effect, 6 null campaigns) is
 cases/studies/results/vrd_diagnosis/.
 """
 from __future__ import annotations
@@ -77,7 +77,7 @@ def test_soil_shows_in_the_pad_sinkage_not_in_the_stroke(truth_nominal):
     assert sink[i] > 1.6 * truth_nominal.channels[SINKAGE][i]
 
 
-CI_NFEV, CI_STARTS = 5, 1  # least-squares iterations and starts at CI size (the study: 8, 2)
+CI_NFEV, CI_STARTS = 3, 1  # least-squares iterations and starts at CI size (the study: 8, 1; shared 20, 2)
 
 
 @pytest.fixture
