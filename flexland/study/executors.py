@@ -44,7 +44,7 @@ from flexland.errors import UserInputError
 from flexland.results import ENERGY_ERROR
 
 DASK_HINT = "pip install 'dask[distributed]>=2024.1'"
-EXTREMA = ("min", "max", "absmax")
+EXTREMA = ("min", "max", "absmax", "tmin", "tmax", "tabsmax")  # t*: time of that extreme [s]
 ENERGY_METRIC = ENERGY_ERROR  # study column: max |energy error| / impact energy
 
 
@@ -81,14 +81,26 @@ def _absmax(a):
 
 def channel_extrema(result, wanted) -> tuple[dict, dict]:
     """``(mode, channel)`` -> metric ``<mode>_<channel>``: the extreme sample of the channel,
-    or of all members of the family ``channel`` (:meth:`Result.family`); NaN when absent."""
+    or of all members of the family ``channel`` (:meth:`Result.family`); NaN when absent.
+    Modes ``tmin``/``tmax``/``tabsmax`` give the time [s] of that extreme sample (the first
+    one, over all members): where a peak lies in the simulated window."""
     values, units = {}, {}
     fns = {"min": np.min, "max": np.max, "absmax": _absmax}
+    args = {"min": np.argmin, "max": np.argmax, "absmax": lambda a: np.argmax(np.abs(a))}
     for mode, name in wanted:
         keys = result.family(name)
         metric = f"{mode}_{name}"
         if not keys:
             values[metric] = float("nan")
+            continue
+        if mode.startswith("t"):
+            base = mode[1:]
+            data = np.stack([np.asarray(result.channels[k], float) for k in keys])
+            flat = np.abs(data) if base == "absmax" else data
+            j = int(args["max" if base == "absmax" else base](flat.min(axis=0) if base == "min"
+                                                              else flat.max(axis=0)))
+            values[metric] = float(np.asarray(result.time_s, float)[j])
+            units[metric] = "s"
             continue
         fn = fns[mode]
         values[metric] = float(fn([fn(np.asarray(result.channels[k], float)) for k in keys]))

@@ -95,6 +95,10 @@ class Leg:
                                                  "lowest free-free mode first")
     flexible_stiffness_scale: float = quantity(1.0, gt=0, le=1e6, doc="multiplies E of the "
                                                "flexible parts (1000: quasi-rigid check)")
+    flexible_newton_max_iterations: int = quantity(
+        25, ge=4, le=100, doc="Newton iterations of --model flexible before a step is halved "
+        "(issue 16: 12 cuts the Jacobians of failing stick-slip steps, -30 % CPU at sea, peaks "
+        "within 0.25 %; the case default keeps 25)")
 
     def validate(self) -> str | None:
         if self.aux_hinge_height_m >= self.strut_hinge_height_m:

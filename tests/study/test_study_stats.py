@@ -118,3 +118,20 @@ def test_two_sweeps_never_share_a_directory(tmp_path):
         StudyStore(tmp_path).open(spec)
     first.release()
     StudyStore(tmp_path).open(spec)          # free again
+
+
+def test_channel_extremum_times_envelope_over_members():
+    """tmax/tmin/tabsmax: the time of the envelope's extreme sample (where a peak lies in the
+    window; the flexible sea study checks its impact windows with it)."""
+    t = np.linspace(0.0, 1.0, 101)
+    leg = ChannelSpec("stroke", "m", "stroke of leg i", count=2)
+    r = Result(t, {"stroke_1": np.exp(-((t - 0.2) / 0.05) ** 2),           # peak 1.0 at 0.2 s
+                   "stroke_2": 1.5 * np.exp(-((t - 0.7) / 0.05) ** 2)},    # peak 1.5 at 0.7 s
+               {"stroke_1": "m"}, specs={"stroke_1": leg, "stroke_2": leg})
+    vals, units = channel_extrema(r, (("tmax", "stroke"), ("tmin", "stroke"), ("max", "stroke"),
+                                      ("tabsmax", "stroke_1")))
+    assert vals["tmax_stroke"] == pytest.approx(0.7)       # the later, larger leg wins
+    assert vals["max_stroke"] == pytest.approx(1.5)
+    assert vals["tabsmax_stroke_1"] == pytest.approx(0.2)
+    assert units["tmax_stroke"] == "s"
+    assert parse_metric("tmax:stroke") == ("tmax", "stroke")

@@ -176,7 +176,7 @@ def add_sensors(mbs, handles) -> dict:
     return sens
 
 
-def configure_flexible_solver(settings) -> None:
+def configure_flexible_solver(settings, max_iterations: int = 25) -> None:
     """Newton settings of ``--model flexible`` (see lander_flexible: first-step failure).
 
     With a flexible auxiliary beam and a stiff friction regularisation (v_s <= 10 mm/s) the
@@ -202,6 +202,7 @@ def configure_flexible_solver(settings) -> None:
     ti.minimumStepSize = 1e-8
     ti.newton.relativeTolerance = 1e-7
     ti.newton.absoluteTolerance = 1e-5
+    ti.newton.maxIterations = int(max_iterations)  # leg.flexible_newton_max_iterations
 
 
 def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltModel:
@@ -213,7 +214,7 @@ def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltMo
         if model == "flexible" or case.leg.pad_tangential_stiffness_n_m:
             # a compliant sole plate reaches the stiff stick band through a spring, as the
             # flexible parts do: the same adaptive-step Newton settings
-            configure_flexible_solver(settings)
+            configure_flexible_solver(settings, case.leg.flexible_newton_max_iterations)
         elif case.sea.enabled:
             # sea: hard deck impacts (deck rising ~2 sigma, deck pitch beyond the rocket's tilt)
             # made 2 of 80 rigid MC samples fail Newton at h = 1e-4 s; both converge at 5e-5 s.
