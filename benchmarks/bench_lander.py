@@ -100,6 +100,7 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
             "-", "flexible / rigid - 1, peak vehicle acceleration (raw samples)", None, "accuracy"),
     ]
     figures += reference_figures(pf, t_end)
+    figures += speed_settings_figures(CASE, t_end, flex, c_flex, c_rigid)
     if not smoke and os.environ.get("BENCH_LANDER_CONVERGENCE", "1") != "0":
         rows = mode_convergence(load_case(CASE, []))
         last = rows[-2]
@@ -117,6 +118,51 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
             plot_cost_vs_modes([r["n_modes"] for r in rows], [r["wall_time_s"] for r in rows],
                                Path(out_dir) / "lander_cost_vs_modes.png")
     return figures
+
+
+# issue 16 levers that are case keys (not the case defaults): the flexible sea Monte Carlo's
+# settings (cases/studies/rlv_sea_mc_flexible.toml)
+SPEED_SETTINGS = ("simulation.step_s=2e-4", "simulation.output_step_s=2e-4",
+                  "leg.flexible_newton_max_iterations=12")
+
+
+def leg_peaks(result) -> dict:
+    """Largest sample of accel and of every leg's strut load and stroke."""
+    keys = [k for k in result.channels if k == "accel" or k.startswith(("strut_force_", "stroke_"))
+            and not k.startswith("stroke_rate")]
+    return {k: float(np.max(result.channels[k])) for k in keys}
+
+
+def speed_settings_figures(case_path, t_end, flex, c_flex, c_rigid) -> list[dict]:
+    """The flexible run with SPEED_SETTINGS against the case-settings run of the same process:
+    CPU ratios (vs the rigid run at the case step, and vs a rigid run at the same step) and the
+    largest change of any leg's peak accel / strut load / stroke."""
+    over = [f"simulation.end_time_s={t_end}", *SPEED_SETTINGS]
+    _, flex_s, c_flex_s = _timed_run(load_case(case_path, over), "flexible", cpu=True)
+    _, _, c_rigid_s = _timed_run(load_case(case_path, over[:3]), "rigid", cpu=True)
+    ref, new = leg_peaks(flex), leg_peaks(flex_s)
+    change = {k: abs(new[k] / ref[k] - 1.0) for k in ref}
+    worst = max(change, key=change.get)
+    module = "exudynCPPfast (EXUDYN_MODULE=fast)" if "fast" in os.environ.get("EXUDYN_MODULE", "") \
+        else "exudynCPP (default module)"
+    note = (f"{', '.join(SPEED_SETTINGS)}; flexible {c_flex_s:.2f} s CPU ({flex_s.meta.get('steps')} "
+            f"steps, {flex_s.meta.get('newton_iterations')} Newton iterations, "
+            f"{flex_s.meta.get('jacobian_updates')} Jacobians) vs {c_flex:.2f} s with the case "
+            f"settings; exudyn module {module}")
+    return [
+        fig("lander_flexible_speed_settings_over_rigid_cpu_ratio", c_flex_s / c_rigid, "x",
+            f"CPU of --model flexible with the sea-MC speed settings / CPU of --model rigid with "
+            f"the case settings (rigid {c_rigid:.2f} s), rlv_all_legs {t_end} s: " + note,
+            "<= 5 (issue 16)", "speed"),
+        fig("lander_flexible_speed_settings_over_rigid_same_step_cpu_ratio", c_flex_s / c_rigid_s, "x",
+            f"the same flexible run / --model rigid at the same step 2e-4 s (rigid {c_rigid_s:.2f} s CPU)",
+            "<= 5 (issue 16)", "speed"),
+        fig("lander_flexible_speed_settings_peak_change", change[worst], "-",
+            "largest relative change of a peak (accel, strut_force_1..4, stroke_1..4) of the "
+            "speed-settings flexible run vs the case-settings flexible run of the same benchmark "
+            f"(largest: {worst}; " + ", ".join(f"{k} {v:.1e}" for k, v in change.items()) + ")",
+            "<= 0.01", "accuracy", {"max": 0.01}),
+    ]
 
 
 def plot_cost_vs_modes(n_modes, wall_s, path):
