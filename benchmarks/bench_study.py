@@ -6,6 +6,8 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from flexland.study import build_spec
 from flexland.study.executors import DaskExecutor, LocalExecutor, run_sample
 from flexland.study.run import make_tasks
@@ -91,7 +93,8 @@ def run(smoke: bool) -> list[dict]:
     except ImportError:
         return figures + [fig("study_dask_overhead_per_sample_ms", None, "ms",
                               "skipped: dask[distributed] not installed")]
-    passes = 2 if smoke else 6
+    passes = 2 if smoke else 16
+    pairs, parent_cpu = [], {"dask": [], "local": []}
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
@@ -103,24 +106,46 @@ def run(smoke: bool) -> list[dict]:
                 local.warm_up()
                 _timed_map(ex, run_sample, tasks[:2])
                 _timed_map(local, run_sample, tasks[:2])
-                t_dask = t_local = float("inf")
-                for _ in range(passes):  # alternate, best of each: the ratio in one run
-                    t_local = min(t_local, _timed_map(local, run_sample, tasks)[0])
-                    t_dask = min(t_dask, _timed_map(ex, run_sample, tasks)[0])
+
+                def timed(name, executor):
+                    c0 = time.process_time()       # this process: Dask's scheduler + client
+                    wall = _timed_map(executor, run_sample, tasks)[0]
+                    parent_cpu[name].append(time.process_time() - c0)
+                    return wall
+
+                for i in range(passes):  # ABBA pairs: each pair adjacent in time, order alternating
+                    if i % 2 == 0:
+                        t_l, t_d = timed("local", local), timed("dask", ex)
+                    else:
+                        t_d, t_l = timed("dask", ex), timed("local", local)
+                    pairs.append((t_d, t_l))
                 t_noop_dask, _ = _timed_map(ex, _noop, tasks)
         finally:
             local.__exit__(None, None, None)
+    ratios = np.array([d / l for d, l in pairs])
+    t_dask, t_local = min(d for d, _ in pairs), min(l for _, l in pairs)
+    load_end = os.getloadavg()[0]
     figures += [
         fig("study_dask_overhead_per_sample_ms", 1e3 * (t_noop_dask - t_noop_local) / n, "ms",
             "no-op task round trip, Dask LocalCluster (2 workers x 1 thread) minus local pool "
             f"of 2 (dask {1e3 * t_noop_dask / n:.2f} ms, local {1e3 * t_noop_local / n:.2f} ms; "
             "no-ops are batched like samples once their time is known)"),
-        fig("study_dask_over_local_wall_ratio", t_dask / t_local, "x",
-            f"drop-rig samples: Dask LocalCluster of 2 / local pool of 2, wall, best of {passes} alternating "
-            f"passes each ({t_dask:.2f} s vs {t_local:.2f} s; Dask tasks carry adaptive batches of samples)",
-            "<= 1.10"),
+        fig("study_dask_over_local_wall_ratio", float(np.median(ratios)), "x",
+            f"drop-rig samples ({n} per pass): Dask LocalCluster of 2 / local pool of 2, wall, "
+            f"median of {passes} adjacent pairs (ABBA order) run in one process: pair ratios "
+            f"min {ratios.min():.3f}, p25 {np.percentile(ratios, 25):.3f}, p75 "
+            f"{np.percentile(ratios, 75):.3f}, max {ratios.max():.3f}; best passes {t_dask:.2f} s vs "
+            f"{t_local:.2f} s (ratio of bests {t_dask / t_local:.3f}); load average {load:.1f} "
+            f"before, {load_end:.1f} after on {os.cpu_count()} cores. Dask tasks carry adaptive "
+            "batches of samples", "<= 1.10"),
+        fig("study_dask_over_local_ratio_spread", float(np.percentile(ratios, 75) - np.percentile(ratios, 25)), "x",
+            "interquartile range of the pair ratios above (the noise the median sits in)"),
+        fig("study_dask_parent_cpu_per_pass_s", float(np.median(parent_cpu["dask"])), "s",
+            "CPU of the submitting process per pass with Dask (its scheduler and client threads; "
+            f"they compete with the 2 workers for the 2 cores) vs {np.median(parent_cpu['local']):.3f} s "
+            "with the local pool, medians over the passes"),
         fig("study_throughput_dask_2_workers", 60.0 * n / t_dask, "samples/min",
-            "same samples on a Dask LocalCluster of 2 single-thread workers (warm)"),
+            "same samples on a Dask LocalCluster of 2 single-thread workers (warm, best pass)"),
     ]
     return figures
 

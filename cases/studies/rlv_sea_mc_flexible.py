@@ -37,6 +37,7 @@ RESULTS = HERE / "results" / "rlv_sea_mc_flexible"
 RIGID_FULL = HERE / "results" / "rlv_sea_mc" / "rigid" / "summary.csv"
 WINDOW_MAX_S = 2.0       # length of the rigid window runs (rlv_sea_mc_window.toml)
 MARGIN_S, MARGIN_REL = 0.1, 0.1
+SAME_PEAK = 1e-3         # rigid 2.0 s peak = full-run peak within this (relative)
 END_GUARD_S = 0.01       # a flexible peak later than W_i - this is "at the window's end"
 PEAKS = ("peak_accel_g", "peak_strut_force_n", "max_stroke_m")
 TIMES = {"peak_accel_g": "tmax_accel", "peak_strut_force_n": "tmax_strut_force",
@@ -53,7 +54,10 @@ def read_rows(path: Path) -> dict[int, dict]:
 
 def windows_from_rigid(window_rows: dict, full_rows: dict, n: int) -> tuple[np.ndarray, list]:
     """Per-sample window W_i and, per sample, whether its rigid 2.0 s peaks equal the full-run
-    peaks (relative 1e-6): then every rigid peak lies inside 2.0 s."""
+    peaks (relative SAME_PEAK; the 2.0 s and the full runs take different adaptive-step paths,
+    which moves equal peaks by up to ~1e-4): then every rigid peak lies inside 2.0 s. A
+    larger difference means that peak comes after 2.0 s in the rigid run (a later rocking
+    impact): that sample's flexible value is the window's, listed as such."""
     w, inside = np.full(n, WINDOW_MAX_S), []
     for i in range(n):
         r, f = window_rows.get(i), full_rows.get(i)
@@ -63,7 +67,7 @@ def windows_from_rigid(window_rows: dict, full_rows: dict, n: int) -> tuple[np.n
         t_last = max(float(r[TIMES[k]]) for k in PEAKS)
         w[i] = min(WINDOW_MAX_S, t_last + max(MARGIN_S, MARGIN_REL * t_last))
         same = f is not None and f["status"] == "ok" and all(
-            abs(float(r[k]) / float(f[k]) - 1.0) <= 1e-6 for k in PEAKS)
+            abs(float(r[k]) / float(f[k]) - 1.0) <= SAME_PEAK for k in PEAKS)
         inside.append(bool(same))
     return np.round(w, 4), inside
 
@@ -118,8 +122,10 @@ def tables(out: Path, full_rows: dict, window_rows: dict | None, inside: list | 
               + (f"; study wall time {wall_s:.0f} s" if wall_s else "") + ".", ""]
     if inside is not None:
         n_in = sum(inside[i] for i in ok)
-        lines.append(f"Rigid 2.0 s peaks equal to the full-run peaks (rel. 1e-6): {n_in} / {len(ok)} "
-                     "samples (the rigid peaks lie inside the 2.0 s runs that set the windows).")
+        lines.append(f"Rigid 2.0 s peaks equal to the full-run peaks (rel. 1e-3): {n_in} / {len(ok)} "
+                     "samples (their rigid peaks lie inside the 2.0 s runs that set the windows); "
+                     "not equal (a rigid peak after 2.0 s): samples "
+                     f"{[i for i in ok if not inside[i]]}.")
     lines += ["Flexible peaks later than W_i - 0.01 s (at the window's end): "
               + ", ".join(f"{k} {len(v)}" + (f" (samples {v[:8]})" if v else "")
                           for k, v in at_end.items()), "",
@@ -134,14 +140,22 @@ def tables(out: Path, full_rows: dict, window_rows: dict | None, inside: list | 
                      f"{s * np.percentile(f, 95):.4g} | {s * f.max():.4g} | {s * np.median(r):.4g} | "
                      f"{s * np.percentile(r, 95):.4g} | {s * r.max():.4g} | {100 * np.median(d):+.1f} % | "
                      f"{100 * np.percentile(d, 5):+.1f} to {100 * np.percentile(d, 95):+.1f} % |")
-    lines += ["", "| event | flexible: exceeded | P | 95 % Wilson | rigid, same samples: exceeded | P "
-              "| 95 % Wilson | flexible only | rigid only |", "|---" * 9 + "|"]
-    for k in PEAKS:
-        ef = np.array([exceeds(v, k) for v in fv[k]])
-        er = np.array([exceeds(v, k) for v in rv[k]])
-        lines.append(f"| {LIMITS[k][2]} | {wilson_text(int(ef.sum()), len(ok))} | "
-                     f"{wilson_text(int(er.sum()), len(ok))} | {int((ef & ~er).sum())} | "
-                     f"{int((er & ~ef).sum())} |")
+    late = {i for v in at_end.values() for i in v}
+    clean = np.array([(inside is None or inside[i]) and i not in late for i in ok])
+    for title, mask in (("all ok samples", np.ones(len(ok), bool)),
+                        ("samples whose rigid and flexible peaks all lie inside the windows", clean)):
+        m = int(mask.sum())
+        lines += ["", f"Exceedance, {title} (N = {m}; rigid = the committed full-run rigid study):", "",
+                  "| event | flexible: exceeded | P | 95 % Wilson | rigid, same samples: exceeded | P "
+                  "| 95 % Wilson | flexible only | rigid only |", "|---" * 9 + "|"]
+        if not m:
+            continue
+        for k in PEAKS:
+            ef = np.array([exceeds(v, k) for v in fv[k][mask]])
+            er = np.array([exceeds(v, k) for v in rv[k][mask]])
+            lines.append(f"| {LIMITS[k][2]} | {wilson_text(int(ef.sum()), m)} | "
+                         f"{wilson_text(int(er.sum()), m)} | {int((ef & ~er).sum())} | "
+                         f"{int((er & ~ef).sum())} |")
     doc = {"n_ok": len(ok), "n_failed": len(failed), "n_design": n_all, "samples_ok": ok,
            "windows_s": win.tolist(), "peak_at_window_end": at_end,
            "flexible": {k: fv[k].tolist() for k in PEAKS}, "rigid_full_run": {k: rv[k].tolist() for k in PEAKS},
@@ -172,10 +186,13 @@ def main(argv=None) -> int:
     spec = flexible_spec(windows, a.smoke, a.set)
     wall = None
     if not a.post_only:
-        t0 = time.perf_counter()
+        t0, load0, start = time.perf_counter(), os.getloadavg(), time.strftime("%H:%M:%S")
         run_study(spec, out / "flexible", workers=a.workers, progress=not a.smoke)
         wall = time.perf_counter() - t0
-        (out / "flexible" / "last_call_wall_s.txt").write_text(f"{wall:.1f}\n")
+        (out / "flexible" / "last_call.json").write_text(json.dumps(
+            {"start_utc": start, "end_utc": time.strftime("%H:%M:%S"), "wall_s": wall,
+             "load_average_start": load0, "load_average_end": os.getloadavg(),
+             "workers": a.workers, "exudyn_module": os.environ.get("EXUDYN_MODULE", "")}))
     text = tables(out, full_rows, None, inside, wall)
     if not a.smoke:
         print(text)
