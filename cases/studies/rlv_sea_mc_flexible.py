@@ -52,6 +52,24 @@ def read_rows(path: Path) -> dict[int, dict]:
         return {int(r["sample"]): r for r in csv.DictReader(fh)}
 
 
+def read_journal(path: Path) -> dict[int, dict]:
+    """Rows (metrics + inputs + status + times) of a study's journal: readable while the study
+    runs or after it was stopped (summary.csv is written at the end)."""
+    rows = {}
+    for line in path.read_text().splitlines():
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue  # a line cut by a kill
+        if isinstance(rec, dict) and "sample" in rec:
+            rows[int(rec["sample"])] = {**{k: str(v) for k, v in rec.get("inputs", {}).items()},
+                                        **{k: str(v) for k, v in rec.get("metrics", {}).items()},
+                                        "status": rec["status"], "reason": rec.get("reason", ""),
+                                        "wall_time_s": str(rec.get("wall_time_s")),
+                                        "cpu_time_s": str(rec.get("cpu_time_s"))}
+    return rows
+
+
 def windows_from_rigid(window_rows: dict, full_rows: dict, n: int) -> tuple[np.ndarray, list]:
     """Per-sample window W_i and, per sample, whether its rigid 2.0 s peaks equal the full-run
     peaks (relative SAME_PEAK; the 2.0 s and the full runs take different adaptive-step paths,
@@ -100,12 +118,12 @@ def exceeds(v: float, key: str) -> bool:
     return v >= lim if op == ">=" else v > lim
 
 
-def tables(out: Path, full_rows: dict, window_rows: dict | None, inside: list | None,
-           wall_s: float | None) -> str:
-    flex = read_rows(out / "flexible" / "summary.csv")
+def tables(out: Path, full_rows: dict, inside: list | None, wall_s: float | None,
+           n_design: int) -> str:
+    flex = read_journal(out / "flexible" / "journal.jsonl")
     ok = sorted(i for i, r in flex.items() if r["status"] == "ok")
     failed = sorted(i for i, r in flex.items() if r["status"] == "failed")
-    n_all = len(flex)
+    n_all = n_design
     lines = [f"# Flexible sea Monte Carlo (rlv_sea_mc_flexible): {len(ok)} of {n_all} samples ok, "
              f"{len(failed)} failed, {n_all - len(ok) - len(failed)} not run", ""]
     if not ok:
@@ -113,12 +131,13 @@ def tables(out: Path, full_rows: dict, window_rows: dict | None, inside: list | 
     fv = {k: np.array([float(flex[i][k]) for i in ok]) for k in PEAKS}
     rv = {k: np.array([float(full_rows[i][k]) for i in ok]) for k in PEAKS}
     win = np.array([float(flex[i]["simulation.end_time_s"]) for i in ok])
-    cpu = np.array([float(flex[i].get("wall_time_s", "nan")) for i in ok])
+    wall = np.array([float(flex[i]["wall_time_s"]) for i in ok])
+    cpu = np.array([float(flex[i]["cpu_time_s"]) for i in ok])
     at_end = {k: [i for i, t, w in zip(ok, (float(flex[j][TIMES[k]]) for j in ok), win)
                   if t > w - END_GUARD_S] for k in PEAKS}
     lines += [f"Windows: median {np.median(win):.3f} s, p05-p95 {np.percentile(win, 5):.3f}-"
-              f"{np.percentile(win, 95):.3f} s, max {win.max():.3f} s; sample wall time median "
-              f"{np.median(cpu):.1f} s, sum {cpu.sum():.0f} s"
+              f"{np.percentile(win, 95):.3f} s, max {win.max():.3f} s; sample CPU time median "
+              f"{np.median(cpu):.1f} s (sum {cpu.sum():.0f} s), wall time median {np.median(wall):.1f} s"
               + (f"; study wall time {wall_s:.0f} s" if wall_s else "") + ".", ""]
     if inside is not None:
         n_in = sum(inside[i] for i in ok)
@@ -157,7 +176,7 @@ def tables(out: Path, full_rows: dict, window_rows: dict | None, inside: list | 
                          f"{wilson_text(int(er.sum()), m)} | {int((ef & ~er).sum())} | "
                          f"{int((er & ~ef).sum())} |")
     doc = {"n_ok": len(ok), "n_failed": len(failed), "n_design": n_all, "samples_ok": ok,
-           "windows_s": win.tolist(), "peak_at_window_end": at_end,
+           "windows_s": win.tolist(), "cpu_time_s": cpu.tolist(), "peak_at_window_end": at_end,
            "flexible": {k: fv[k].tolist() for k in PEAKS}, "rigid_full_run": {k: rv[k].tolist() for k in PEAKS},
            "rigid_peaks_inside_2s": None if inside is None else [inside[i] for i in ok],
            "study_wall_time_s": wall_s}
@@ -193,7 +212,7 @@ def main(argv=None) -> int:
             {"start_utc": start, "end_utc": time.strftime("%H:%M:%S"), "wall_s": wall,
              "load_average_start": load0, "load_average_end": os.getloadavg(),
              "workers": a.workers, "exudyn_module": os.environ.get("EXUDYN_MODULE", "")}))
-    text = tables(out, full_rows, None, inside, wall)
+    text = tables(out, full_rows, inside, wall, spec.design.n_samples)
     if not a.smoke:
         print(text)
     return 0
