@@ -181,9 +181,36 @@ def tables(out: Path, full_rows: dict, inside: list | None, wall_s: float | None
            "rigid_peaks_inside_2s": None if inside is None else [inside[i] for i in ok],
            "study_wall_time_s": wall_s}
     (out / "flexible_tables.json").write_text(json.dumps(doc, indent=1))
+    scatter(out / "flexible_vs_rigid.png", fv, rv, scale, unit, len(ok))
     text = "\n".join(lines) + "\n"
     (out / "flexible_tables.md").write_text(text)
     return text
+
+
+def scatter(path: Path, fv: dict, rv: dict, scale: dict, unit: dict, n: int) -> None:
+    """Flexible vs rigid peak of every sample, with the design limit of each metric."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for ax, k in zip(axes, PEAKS):
+        r, f = scale[k] * rv[k], scale[k] * fv[k]
+        lo, hi = min(r.min(), f.min()), max(r.max(), f.max())
+        ax.plot([lo, hi], [lo, hi], "k-", lw=0.8, label="flexible = rigid")
+        ax.scatter(r, f, s=10)
+        lim = scale[k] * LIMITS[k][0]
+        ax.axhline(lim, color="r", lw=0.8, ls="--", label="design limit")
+        ax.axvline(lim, color="r", lw=0.8, ls="--")
+        ax.set_xlabel(f"rigid (full run) {k} [{unit[k]}]")
+        ax.set_ylabel(f"flexible (window) [{unit[k]}]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Sea Monte Carlo, same samples (N = {n}): flexible vs rigid peaks", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main(argv=None) -> int:
