@@ -239,6 +239,9 @@ def main(argv=None) -> int:
             {"start_utc": start, "end_utc": time.strftime("%H:%M:%S"), "wall_s": wall,
              "load_average_start": load0, "load_average_end": os.getloadavg(),
              "workers": a.workers, "exudyn_module": os.environ.get("EXUDYN_MODULE", "")}))
+    last = out / "flexible" / "last_call.json"
+    if wall is None and last.is_file():
+        wall = json.loads(last.read_text())["wall_s"]
     text = tables(out, full_rows, inside, wall, spec.design.n_samples)
     if not a.smoke:
         print(text)
