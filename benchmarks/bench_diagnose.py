@@ -25,14 +25,14 @@ from pathlib import Path
 
 from benchmarks.figures import fig as _fig
 from flexland.validation.diagnose import diagnose
-from tests.support.diagnosis_scenarios import (CAUSE_IDS, build, null_scenario, single_cause,
-                                               two_effect)
+from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, build, null_scenario,
+                                               single_cause, sized, two_effect_sized)
 
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
 STUDY_SINGLE_SEEDS = tuple(range(7))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(5))
+STUDY_TWO_SEEDS = tuple(range(10))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS)
 STUDY_NULL_SEEDS = tuple(range(30))
 RESULTS = Path(__file__).parent / "results"
 
@@ -48,8 +48,14 @@ def _load() -> float:
         return float("nan")
 
 
-def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S) -> dict:
-    d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
+def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
+                 sizing: dict | None = None) -> dict:
+    """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
+    if sizing is None:
+        d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
+    else:
+        d = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s)
+        snr = (min(sizing["snr"].values()) if scn.secondary else sizing["snr"]["all"]) if scn.expected else 0.0
     t0 = time.perf_counter()
     try:
         doc = diagnose(d, None, workers=2, report=False, quiet=True)
@@ -62,7 +68,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
                 "reason": "error", "wall_s": time.perf_counter() - t0, "load_avg_1min": _load()}
     wall = time.perf_counter() - t0
     rk = doc["ranking"]
-    return {"scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
+    return {"sizing": sizing, "truth": scn.truth, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
             "form": scn.form, "snr_weakest_run": snr, "named": doc["cause"],
             "named_form": doc.get("form"), "named_secondary": doc.get("secondary"),
             "rank2": rk[1]["cause"] if len(rk) > 1 else None, "gain": doc["gain"],
@@ -128,17 +134,38 @@ def derive_thresholds(cal: dict, target_fp: float = 0.05) -> dict:
 
 
 def _scenarios() -> list:
-    out = [(single_cause(c, s), 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
-    out += [(two_effect(s), 500 + s) for s in STUDY_TWO_SEEDS]
-    out += [(null_scenario(s), 700 + s) for s in STUDY_NULL_SEEDS]
+    """(make, seed): ``make()`` -> (scenario, campaign seed, sizing or None). Effects are
+    sized: single-cause draws (effect, nominal rig, sensors) are redrawn until the effect
+    reaches MIN_SNR in the weakest run; two-effect campaigns size the secondary to
+    [MIN_SNR, main SNR / DOMINANCE] (tests/support/diagnosis_scenarios.py)."""
+    def single(c, s, seed):
+        def make():
+            scn, cseed, snr, n = sized(lambda a: single_cause(c, s, attempt=a), seed, N_RUNS, RECORD_S)
+            return scn, cseed, {"snr": snr, "draws": n}
+        return make
+
+    def two(s):
+        def make():
+            scn, cseed, snr, n = two_effect_sized(s, 500 + s, N_RUNS, RECORD_S)
+            return scn, cseed, {"snr": snr, "draws": n}
+        return make
+
+    out = [single(c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
+    out += [two(s) for s in STUDY_TWO_SEEDS]
+    out += [(lambda s=s: (null_scenario(s), 700 + s, None)) for s in STUDY_NULL_SEEDS]
     return out
 
 
 def study(scenarios, log=None) -> list:
+    """``scenarios``: callables returning (scenario, campaign seed, sizing or None)."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for scn, seed in scenarios:
-            rows.append(run_campaign(scn, seed, tmp))
+        for make in scenarios:
+            t0 = time.perf_counter()
+            scn, seed, sizing = make()
+            if sizing is not None:
+                sizing["sizing_wall_s"] = time.perf_counter() - t0
+            rows.append(run_campaign(scn, seed, tmp, sizing=sizing))
             r = rows[-1]
             if log:
                 log(f"{r['scenario']} (snr {r['snr_weakest_run']:.1f}): expected {r['expected']}, named "

@@ -13,6 +13,7 @@ closed form with a weak prior around 1 (so a gain error is absorbed, not blamed 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy import signal
@@ -30,11 +31,19 @@ def lowpass(y, fs_hz: float, cutoff_hz: float, order: int = 2, zero_phase: bool 
     y = np.asarray(y, dtype=float)
     if cutoff_hz is None or cutoff_hz >= 0.45 * fs_hz or len(y) < 3 * (order + 1) * 2:
         return y.copy()
-    sos = signal.butter(order, cutoff_hz, fs=fs_hz, output="sos")
+    sos, zi = _butter(int(order), float(cutoff_hz), float(fs_hz))
     if zero_phase:
         return signal.sosfiltfilt(sos, y)
-    zi = signal.sosfilt_zi(sos) * y[0]
-    return signal.sosfilt(sos, y, zi=zi)[0]
+    return signal.sosfilt(sos, y, zi=zi * y[0])[0]
+
+
+@lru_cache(maxsize=256)
+def _butter(order: int, cutoff_hz: float, fs_hz: float):
+    """(sos, sosfilt_zi) of a Butterworth low-pass (designed once per order/cut-off/rate;
+    a fit filters every simulation)."""
+    sos = signal.butter(order, cutoff_hz, fs=fs_hz, output="sos")
+    zi = signal.sosfilt_zi(sos)
+    return sos, zi
 
 
 def onset_time(t, y, frac: float = 0.2) -> float:

@@ -33,6 +33,7 @@ channel or family member with unit ``g``, ``n``, ``m``, ``m_s2`` matching the ch
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,7 +41,8 @@ from types import MappingProxyType
 
 import numpy as np
 
-from flexland.case import load_case, read_toml, resolve_case_path
+from flexland.case import load_case, read_toml, resolve_case_path, resolve_case_raw
+from flexland.schema import apply_overrides, build_dataclass
 from flexland.errors import UserInputError
 from flexland.systems.registry import get_system, system_of
 from flexland.systems.spec import G0, Metric
@@ -91,15 +93,33 @@ class Campaign:
     def by_role(self, role: str) -> list:
         return [r for r in self.runs if r.role == role]
 
+    _raw: dict = field(default_factory=dict, repr=False, compare=False)  # source -> resolved
+
     def case_for(self, run: Run, extra: dict | None = None):
-        """The run's case: campaign case + run condition + extra overrides (e.g. a cause)."""
+        """The run's case: campaign case + run condition + extra overrides (e.g. a cause).
+        The case file is read and its ``extends`` chain resolved once per campaign (a fit
+        loads a case per simulation); overrides and validation as :func:`load_case`."""
         ov = dict(run.condition)
         ov.update(extra or {})
-        return load_case(run.case_source or self.case_source, ov)
+        src = run.case_source or self.case_source
+        if src not in self._raw:
+            self._raw[src] = resolve_case_raw(src)
+        raw, where, base_dir = self._raw[src]
+        return _case_from_raw(raw, where, base_dir, ov)
 
     def spec(self):
         """The SystemSpec of the campaign case."""
         return get_system(self.system)
+
+
+def _case_from_raw(raw: dict, where: str, base_dir: Path, overrides: dict):
+    """:func:`flexland.case.load_case` on an already resolved case table."""
+    raw = apply_overrides(raw, overrides)  # a copy
+    system = raw.get("system")
+    if not isinstance(system, str):
+        return load_case(raw, {})  # the loader's own message for a missing or bad system
+    case = build_dataclass(get_system(system, where).case_class, raw, where)
+    return dataclasses.replace(case, source_dir=str(base_dir)) if hasattr(case, "source_dir") else case
 
 
 def parse_peak_key(key: str, spec) -> Metric | None:

@@ -99,11 +99,14 @@ def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = Tru
         if base_val is not None:
             ext_val = ev.evaluate(cause, params, "validate", gains=ext_cal.gains,
                                   keep_traces=True)
-    metrics = {"baseline": _metrics(ev, base, iso)}
+    # ISO/TS 18571 (10 kHz resampling, DTW: ~1.5 s per curve pair) on the held-out runs only,
+    # where it rates the extended model; calibrate runs get NRMSE, peaks and Sprague-Geers
+    iso_cal = iso and base_val is None
+    metrics = {"baseline": _metrics(ev, base, iso_cal)}
     if base_val is not None:
         metrics["baseline"].update(_metrics(ev, base_val, iso))
     if ext_cal is not None:
-        metrics["extended"] = _metrics(ev, ext_cal, iso)
+        metrics["extended"] = _metrics(ev, ext_cal, iso_cal)
         if ext_val is not None:
             metrics["extended"].update(_metrics(ev, ext_val, iso))
     figs = []
@@ -169,6 +172,7 @@ def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = Tru
     lines += ["", "Gauge gains (baseline fit): " + ", ".join(
         f"{k} {v:.3f}" for k, v in doc["nuisance"]["gains"].items()), "",
         "## Metrics per run and channel", "",
+        "ISO 18571 is rated on the validate (held-out) runs; n/a on calibrate runs.", "",
         "| run | channel | model | NRMSE | peak error | peak-time error [ms] | S&G M | S&G P | S&G C | ISO 18571 |",
         "|---|---|---|---|---|---|---|---|---|---|"]
     for model, per_run in metrics.items():

@@ -35,6 +35,7 @@ class Scenario:
     secondary: str | None = None  # two-effect campaigns: the smaller effect
     form: str = ""  # model form of the hidden effect (report only)
     chain: dict = field(default_factory=dict)  # SensorChain overrides (null artefacts)
+    parts: dict = field(default_factory=dict)  # two-effect: cause -> its own truth fields
 
 
 def _logu(rng, lo, hi):
@@ -69,10 +70,33 @@ def effect_truth(cause: str, rng, form: str | None = None) -> tuple[dict, str]:
     raise KeyError(cause)
 
 
-def single_cause(cause: str, seed: int, form: str | None = None) -> Scenario:
-    rng = np.random.default_rng(1000 + 17 * seed + CAUSE_IDS.index(cause))
+def single_cause(cause: str, seed: int, form: str | None = None, attempt: int = 0) -> Scenario:
+    """One hidden effect of ``cause``; ``attempt`` > 0 redraws it (sized study)."""
+    base = 1000 + 17 * seed + CAUSE_IDS.index(cause)
+    rng = np.random.default_rng(base if attempt == 0 else [base, attempt])
     truth, form = effect_truth(cause, rng, form)
     return Scenario(f"{cause}_{form}_s{seed}", cause, truth, form=form)
+
+
+TWO_EFFECT_PAIRS = (("seal_friction", "gas_polytropic_exponent"), ("orifice_damping", "seal_friction"),
+                    ("gas_polytropic_exponent", "orifice_damping"), ("structural_flexibility", "seal_friction"),
+                    ("seal_friction", "orifice_damping"), ("ground_compliance", "seal_friction"),
+                    ("gas_polytropic_exponent", "seal_friction"), ("orifice_damping", "gas_polytropic_exponent"))
+# the secondary effect's deviation from the data sheet, linear in a size d (sized by SNR)
+SECONDARY_START = {"seal_friction": 600.0, "gas_polytropic_exponent": 0.05, "orifice_damping": 0.1}
+
+
+def secondary_truth(sec: str, size: float, sign: float = 1.0) -> dict:
+    """Truth fields of a secondary effect of size ``size``: seal friction data sheet + size
+    [N]; gas exponent data sheet + size; orifice discharge coefficients x (1 + size)^sign."""
+    if sec == "seal_friction":
+        return {"seal_constant_n": 300.0 + size}
+    if sec == "gas_polytropic_exponent":
+        return {"gas_exponent": 1.10 + size}
+    if sec == "orifice_damping":
+        f = (1.0 + size) ** sign
+        return {"cd_scale_compression": f, "cd_scale_extension": f}
+    raise KeyError(sec)
 
 
 def two_effect(seed: int) -> Scenario:
@@ -142,3 +166,106 @@ def build(scn: Scenario, out_dir, seed: int, n_runs: int = 3, record_s: float = 
     d = write_campaign(out_dir, SYSTEM, runs, CHANNELS, sensors, doc, chain, rng,
                        f"independent-truth campaign {scn.name}")
     return (d, min(snrs)) if with_snr else d
+
+
+# --- sized study: effects at or above a detection floor -----------------------------------
+MIN_SNR = 5.0  # effect RMS / noise sigma, best channel, weakest run (the study's floor)
+DOMINANCE = 1.5  # two-effect: main effect SNR >= DOMINANCE x the secondary SNR
+MAX_DRAWS = 20
+
+
+def _draw(seed: int, scn: Scenario):
+    rng = np.random.default_rng(10_000 + seed)
+    nominal = TruthParams(**nominal_truth(rng))
+    sensors = draw_sensors(SensorChain(**scn.chain), CHANNELS, rng)
+    return nominal, sensors
+
+
+def effect_snrs(scn: Scenario, seed: int, n_runs: int = 3, record_s: float = 0.4,
+                stop=None, cache: dict | None = None) -> dict:
+    """SNR (as in :func:`build`) of the whole hidden effect (``"all"``) and, for two-effect
+    scenarios, of each part alone (cause id -> SNR), without writing a campaign; ``stop``
+    (SNRs so far -> bool) ends the run loop early (a draw already rejected)."""
+    nominal, sensors = _draw(seed, scn)
+    spec = get_system(SYSTEM)
+    variants = {"all": scn.truth, **scn.parts}
+    worst = {k: math.inf for k in variants}
+    for cond in conditions(spec, n_runs):
+        case = load_case(SYSTEM, dict(cond))
+        key = (seed, tuple(sorted(cond.items())), record_s)
+        if cache is not None and key in cache:
+            base = cache[key]
+        else:
+            r0 = simulate_truth(case, nominal, record_s)
+            base = {c: sensor_signal(r0, c, sensors[c]) for c in CHANNELS}
+            if cache is not None:
+                cache[key] = base
+        for k, fields in variants.items():
+            r = simulate_truth(case, replace(nominal, **fields), record_s)
+            snr = max(float(np.sqrt(np.mean((sensor_signal(r, c, sensors[c]) - base[c]) ** 2)))
+                      / (sensors[c]["noise_rel"] * float(np.ptp(base[c]))) for c in CHANNELS)
+            worst[k] = min(worst[k], snr)
+        if stop is not None and stop(worst):
+            break
+    return worst
+
+
+def two_effect_sized(seed: int, cseed: int, n_runs: int = 3, record_s: float = 0.4,
+                     min_snr: float = MIN_SNR, dominance: float = DOMINANCE, max_draws: int = MAX_DRAWS):
+    """A dominant effect (drawn from the single-cause ranges and forms) plus a smaller one of
+    another cause (pairs cycle with ``seed``), sized: the main effect alone must reach
+    ``dominance * min_snr``; the secondary's size is then scaled (linear SNR model, two
+    corrections) to a target SNR drawn log-uniformly in [min_snr, main SNR / dominance].
+    Returns (scenario, campaign seed, SNRs, draws used)."""
+    main, sec = TWO_EFFECT_PAIRS[seed % len(TWO_EFFECT_PAIRS)]
+    cache: dict = {}
+    for attempt in range(max_draws):
+        rng = np.random.default_rng([7000 + seed, attempt])
+        cs = cseed + 100_000 * attempt
+        t_main, f_main = effect_truth(main, rng)
+        sign = 1.0 if rng.random() < 0.5 else -1.0
+        floor = dominance * min_snr
+        snr_main = effect_snrs(Scenario("m", main, t_main), cs, n_runs, record_s,
+                               stop=lambda w: w["all"] < floor, cache=cache)["all"]
+        if snr_main < floor:
+            continue
+        hi = snr_main / dominance
+        target = _logu(rng, min_snr, hi)
+        size = SECONDARY_START[sec]
+        for _ in range(4):
+            snr_sec = effect_snrs(Scenario("s", sec, secondary_truth(sec, size, sign)), cs, n_runs,
+                                  record_s, cache=cache)["all"]
+            if min_snr <= snr_sec <= hi and abs(snr_sec / target - 1.0) < 0.2:
+                break
+            size *= target / max(snr_sec, 1e-3 * target)
+        if not min_snr <= snr_sec <= hi:
+            continue
+        t_sec = secondary_truth(sec, size, sign)
+        scn = Scenario(f"two_{main}+{sec}_s{seed}", main, {**t_main, **t_sec}, secondary=sec,
+                       form=f_main, parts={main: t_main, sec: t_sec})
+        return scn, cs, {main: snr_main, sec: snr_sec}, attempt + 1
+    return scn if "scn" in locals() else None, cs, {main: snr_main}, max_draws
+
+
+def sized(make, seed: int, n_runs: int = 3, record_s: float = 0.4, min_snr: float = MIN_SNR,
+          dominance: float = DOMINANCE, max_draws: int = MAX_DRAWS):
+    """Redraw a scenario (``make(attempt)``) and its campaign seed until the effect reaches
+    ``min_snr`` in the weakest run (two-effect: the secondary alone reaches ``min_snr`` and
+    the main alone ``dominance`` x the secondary's SNR). Returns (scenario, campaign seed,
+    SNRs, draws used); after ``max_draws`` the last draw, flagged by its SNRs."""
+    for attempt in range(max_draws):
+        scn = make(attempt)
+        cseed = seed + 100_000 * attempt
+
+        def accepted(snr, scn=scn):
+            if scn.secondary:
+                return snr[scn.secondary] >= min_snr and snr[scn.expected] >= dominance * snr[scn.secondary]
+            return snr["all"] >= min_snr
+
+        # the minimum over runs only falls: a run below the floor rejects the draw
+        snr = effect_snrs(scn, cseed, n_runs, record_s,
+                          stop=lambda w, scn=scn: (w[scn.secondary] < min_snr) if scn.secondary
+                          else (w["all"] < min_snr))
+        if accepted(snr):
+            break
+    return scn, cseed, snr, attempt + 1
