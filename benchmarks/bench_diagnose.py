@@ -35,6 +35,7 @@ STUDY_SINGLE_SEEDS = tuple(range(7))  # x 5 causes
 STUDY_TWO_SEEDS = tuple(range(10))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS)
 STUDY_NULL_SEEDS = tuple(range(30))
 RESULTS = Path(__file__).parent / "results"
+STUDY_CONCURRENT = 2  # campaigns diagnosed at a time (1 fit process each) on 2 cores
 
 
 def fig(name, value, unit, definition, target=None, kind="accuracy", limit=None):
@@ -49,7 +50,7 @@ def _load() -> float:
 
 
 def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
-                 sizing: dict | None = None) -> dict:
+                 sizing: dict | None = None, workers: int = 2) -> dict:
     """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
     if sizing is None:
         d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
@@ -58,9 +59,9 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
         snr = (min(sizing["snr"].values()) if scn.secondary else sizing["snr"]["all"]) if scn.expected else 0.0
     t0 = time.perf_counter()
     try:
-        doc = diagnose(d, None, workers=2, report=False, quiet=True)
+        doc = diagnose(d, None, workers=workers, report=False, quiet=True)
     except Exception as exc:  # a crash is a result of the study, not the end of it
-        return {"scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
+        return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
                 "form": scn.form, "snr_weakest_run": snr, "named": "error", "named_form": None,
                 "named_secondary": None, "rank2": None, "gain": 0.0, "top": None,
                 "causes": [{"cause": "error", "delta_bic": 0.0, "score": 0.0, "extended_score": 0.0}],
@@ -68,7 +69,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
                 "reason": "error", "wall_s": time.perf_counter() - t0, "load_avg_1min": _load()}
     wall = time.perf_counter() - t0
     rk = doc["ranking"]
-    return {"sizing": sizing, "truth": scn.truth, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
+    return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
             "form": scn.form, "snr_weakest_run": snr, "named": doc["cause"],
             "named_form": doc.get("form"), "named_secondary": doc.get("secondary"),
             "rank2": rk[1]["cause"] if len(rk) > 1 else None, "gain": doc["gain"],
@@ -134,43 +135,64 @@ def derive_thresholds(cal: dict, target_fp: float = 0.05) -> dict:
 
 
 def _scenarios() -> list:
-    """(make, seed): ``make()`` -> (scenario, campaign seed, sizing or None). Effects are
-    sized: single-cause draws (effect, nominal rig, sensors) are redrawn until the effect
-    reaches MIN_SNR in the weakest run; two-effect campaigns size the secondary to
-    [MIN_SNR, main SNR / DOMINANCE] (tests/support/diagnosis_scenarios.py)."""
-    def single(c, s, seed):
-        def make():
-            scn, cseed, snr, n = sized(lambda a: single_cause(c, s, attempt=a), seed, N_RUNS, RECORD_S)
-            return scn, cseed, {"snr": snr, "draws": n}
-        return make
-
-    def two(s):
-        def make():
-            scn, cseed, snr, n = two_effect_sized(s, 500 + s, N_RUNS, RECORD_S)
-            return scn, cseed, {"snr": snr, "draws": n}
-        return make
-
-    out = [single(c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
-    out += [two(s) for s in STUDY_TWO_SEEDS]
-    out += [(lambda s=s: (null_scenario(s), 700 + s, None)) for s in STUDY_NULL_SEEDS]
+    """Picklable scenario specs for :func:`make_scenario`. Effects are sized: single-cause
+    draws (effect, nominal rig, sensors) are redrawn until the effect reaches MIN_SNR in the
+    weakest run; two-effect campaigns size the secondary to [MIN_SNR, main SNR / DOMINANCE]
+    (tests/support/diagnosis_scenarios.py)."""
+    out = [("single", c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
+    out += [("two", None, s, 500 + s) for s in STUDY_TWO_SEEDS]
+    out += [("null", None, s, 700 + s) for s in STUDY_NULL_SEEDS]
     return out
 
 
-def study(scenarios, log=None) -> list:
-    """``scenarios``: callables returning (scenario, campaign seed, sizing or None)."""
-    rows = []
+def make_scenario(spec):
+    """(scenario, campaign seed, sizing or None) of a study spec."""
+    kind, cause, s, seed = spec
+    if kind == "single":
+        scn, cseed, snr, n = sized(lambda a: single_cause(cause, s, attempt=a), seed, N_RUNS, RECORD_S)
+        return scn, cseed, {"snr": snr, "draws": n}
+    if kind == "two":
+        scn, cseed, snr, n = two_effect_sized(s, seed, N_RUNS, RECORD_S)
+        return scn, cseed, {"snr": snr, "draws": n}
+    return null_scenario(s), seed, None
+
+
+def study_task(spec, workers: int = 2) -> dict:
+    """One study campaign: size, build, diagnose (a process-pool task)."""
+    t0 = time.perf_counter()
+    scn, seed, sizing = make_scenario(spec)
+    if sizing is not None:
+        sizing["sizing_wall_s"] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
-        for make in scenarios:
-            t0 = time.perf_counter()
-            scn, seed, sizing = make()
-            if sizing is not None:
-                sizing["sizing_wall_s"] = time.perf_counter() - t0
-            rows.append(run_campaign(scn, seed, tmp, sizing=sizing))
-            r = rows[-1]
-            if log:
-                log(f"{r['scenario']} (snr {r['snr_weakest_run']:.1f}): expected {r['expected']}, named "
-                    f"{r['named']} [{r['named_form']}], 2nd {r['rank2']}, gain {100 * r['gain']:.0f} %, "
-                    f"{r['wall_s']:.0f} s (load {r['load_avg_1min']:.1f})")
+        return run_campaign(scn, seed, tmp, sizing=sizing, workers=workers)
+
+
+def _log_row(r, log) -> None:
+    if log:
+        log(f"{r['scenario']} (snr {r['snr_weakest_run']:.1f}): expected {r['expected']}, named "
+            f"{r['named']} [{r['named_form']}], 2nd {r['rank2']}, gain {100 * r['gain']:.0f} %, "
+            f"{r['wall_s']:.0f} s (load {r['load_avg_1min']:.1f})")
+
+
+def study(specs, log=None, concurrent: int = 1) -> list:
+    """Rows of the study specs; ``concurrent`` > 1: that many campaigns at a time, each
+    diagnosed with one fit process (the same fits, serially: the same results)."""
+    if concurrent <= 1:
+        rows = []
+        for spec in specs:
+            rows.append(study_task(spec))
+            _log_row(rows[-1], log)
+        return rows
+    from flexland.study.executors import process_pool
+    pool = process_pool(concurrent)
+    try:
+        futs = [pool.submit(study_task, spec, 1) for spec in specs]
+        rows = []
+        for f in futs:
+            rows.append(f.result())
+            _log_row(rows[-1], log)
+    finally:
+        pool.shutdown()
     return rows
 
 
@@ -207,6 +229,13 @@ def summarise(rows) -> dict:
         "median_gain": statistics.median(gains) if gains else 0.0,
         "gains": sorted(gains),
         "secondary_second": sum(r["rank2"] == r["secondary"] for r in two) / max(len(two), 1),
+        "secondary_named": sum(r.get("named_secondary") == r["secondary"] for r in two) / max(len(two), 1),
+        "top1_two_effect": sum(r["named"] == r["expected"] for r in two) / max(len(two), 1),
+        "sizing_draws": {"median": statistics.median([r["sizing"]["draws"] for r in effects if r.get("sizing")] or [0]),
+                         "max": max([r["sizing"]["draws"] for r in effects if r.get("sizing")] or [0]),
+                         "not_reached": [r["scenario"] for r in effects if r.get("sizing")
+                                         and r["snr_weakest_run"] < MIN_SNR]},
+        "min_snr": MIN_SNR, "dominance": DOMINANCE,
         "n_effect": len(effects), "n_single": len(single), "n_two": len(two), "n_null": len(nulls),
         "wall_s_median": statistics.median(r["wall_s"] for r in rows),
         "wall_s_max": max(r["wall_s"] for r in rows),
@@ -257,12 +286,14 @@ def _smoke_figs() -> list:
     return figs
 
 
-def _timing_5run() -> float:
+def _timing_5run(iso: bool = False) -> float:
+    """Wall time of diagnose as ``flexland diagnose CAMP --out DIR`` runs it (fits, pair fits,
+    report and figures; ISO 18571 only with ``iso``, the CLI's ``--iso``)."""
     scn = single_cause("structural_flexibility", 9)
     with tempfile.TemporaryDirectory() as tmp:
         d = build(scn, Path(tmp) / "timing", 9, 5, 0.45)
         t0 = time.perf_counter()
-        diagnose(d, Path(tmp) / "out", workers=2, quiet=True, iso=True)
+        diagnose(d, Path(tmp) / "out", workers=2, quiet=True, iso=iso)
         return time.perf_counter() - t0
 
 
@@ -272,7 +303,8 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     t0 = time.perf_counter()
     load0 = _load()
     wall5 = _timing_5run()
-    rows = study(_scenarios(), log=lambda m: print(m, file=sys.stderr, flush=True))
+    rows = study(_scenarios(), log=lambda m: print(m, file=sys.stderr, flush=True),
+                 concurrent=STUDY_CONCURRENT)
     summ = summarise(rows)
     out = Path(out_dir) if out_dir else RESULTS
     out.mkdir(parents=True, exist_ok=True)
@@ -285,21 +317,25 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     return [
         fig("diagnose_top1_accuracy", summ["top1_accuracy"], "1",
             f"fraction of {summ['n_effect']} effect campaigns (independent truth; {summ['n_single']} single-cause "
-            f"over 5 causes and their model forms, {summ['n_two']} two-effect) whose named cause is the hidden "
-            "(dominant) one. Confusion, single-cause (hidden x named):\n" + cm, 0.95),
+            f"over 5 causes and their model forms, {summ['n_two']} two-effect; every effect sized to SNR >= "
+            f"{MIN_SNR:g} in the weakest run) whose named cause is the hidden (dominant) one. Confusion, "
+            "single-cause (hidden x named):\n" + cm, 0.95),
         fig("diagnose_null_false_positive_rate", summ["null_false_positive_rate"], "1",
             f"fraction of {summ['n_null']} null campaigns (nominal physics; plain, gauge gain 8-12 % off, "
             "unstated 60-140 Hz filters, wide trigger offsets) where a cause is named", 0.05),
         fig("diagnose_median_validate_gain", summ["median_gain"], "1",
             "median relative reduction of the validate error over correctly named effect campaigns", 0.8),
         fig("diagnose_secondary_ranked_second", summ["secondary_second"], "1",
-            f"fraction of {summ['n_two']} two-effect campaigns whose smaller cause is ranked 2nd", 0.8),
+            f"fraction of {summ['n_two']} two-effect campaigns whose smaller cause is ranked 2nd (secondary "
+            f"sized to SNR {MIN_SNR:g}..main/{DOMINANCE:g} in the weakest run; named as secondary by the pair "
+            f"fit in {100 * summ['secondary_named']:.0f} %)", 0.8),
         fig("diagnose_study_median_wall_s", summ["wall_s_median"], "s",
-            f"median wall time per {N_RUNS}-run campaign of the study (2 workers; shared machine, "
-            f"load {load0:.1f} at start)", None, kind="speed"),
+            f"median wall time per {N_RUNS}-run campaign of the study ({STUDY_CONCURRENT} campaigns at a time, "
+            f"1 fit process each; shared machine, load {load0:.1f} at start)", None, kind="speed"),
         fig("diagnose_5run_wall_s", wall5, "s",
-            "wall time of `diagnose` as the CLI runs it (fits, pair fits, report, figures, ISO 18571) "
-            "on a 5-run independent-truth campaign, 2 workers", 120.0, kind="speed"),
+            "wall time of `flexland diagnose CAMP --out DIR` (fits, pair fits, report, figures; ISO 18571 "
+            f"only with --iso) on a 5-run independent-truth campaign, 2 workers, load {load0:.1f} at start",
+            120.0, kind="speed"),
     ]
 
 
@@ -312,8 +348,13 @@ if __name__ == "__main__":
     elif sys.argv[1:2] == ["timing"]:  # the 5-run CLI-like timing alone, with the machine load
         load0 = _load()
         wall = _timing_5run()
-        doc = {"command": "python -m benchmarks.bench_diagnose timing", "wall_5run_campaign_s": wall,
-               "load_avg_1min_before": load0, "load_avg_1min_after": _load(), "cpu_count": os.cpu_count()}
+        load1 = _load()
+        wall_iso = _timing_5run(iso=True) if "--iso" in sys.argv else None
+        doc = {"command": "python -m benchmarks.bench_diagnose timing" + (" --iso" if wall_iso else ""),
+               "wall_5run_campaign_s": wall, "wall_5run_campaign_with_iso_s": wall_iso,
+               "what": "flexland diagnose on a 5-run (3 calibrate, 2 validate) independent-truth campaign, "
+                       "2 workers, report and figures; the _with_iso figure adds --iso",
+               "load_avg_1min_before": load0, "load_avg_1min_after": load1, "cpu_count": os.cpu_count()}
         (RESULTS / "diagnose" / "timing_5run.json").write_text(json.dumps(doc, indent=2))
         print(json.dumps(doc))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study

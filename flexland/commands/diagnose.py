@@ -11,7 +11,10 @@ def add_parser(sub):
     p.add_argument("--workers", type=int, default=2, help="parallel fit processes (default 2)")
     p.add_argument("--cause", action="append", default=None, metavar="ID",
                    help="restrict the candidates to these cause ids (repeatable)")
-    p.add_argument("--no-iso", action="store_true", help="skip the ISO/TS 18571 ratings")
+    p.add_argument("--iso", action="store_true",
+                   help="add ISO/TS 18571 ratings of the held-out runs to the report (10 kHz "
+                        "resampling and DTW: ~2 s per channel and run, plus a one-off JIT compile)")
+    p.add_argument("--no-iso", action="store_true", help="no ISO/TS 18571 ratings (the default)")
     return p
 
 
@@ -26,7 +29,7 @@ def main(args) -> int:
     if not 1 <= args.workers <= MAX_WORKERS:
         raise UserInputError(f"--workers {args.workers}: expected an integer in [1, {MAX_WORKERS}]")
     doc = diagnose(args.campaign, args.out, workers=args.workers, causes=args.cause,
-                   iso=not args.no_iso)
+                   iso=bool(args.iso and not args.no_iso))
     b, x = doc["baseline"], doc["extended"]
     err = "validate" if b["validate_error"] is not None else "calibrate"
     print(f"cause: {doc['cause'] or 'null'}; {err} error {b[err + '_error']:.4f} -> {x[err + '_error']:.4f} "

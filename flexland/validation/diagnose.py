@@ -53,15 +53,30 @@ def _progress(msg: str, quiet: bool) -> None:
 _cause_of = cause_from_key
 
 
+_WORKER_EVALUATOR: dict = {}  # per worker process: the last campaign's Evaluator
+
+
+def _worker_evaluator(campaign, settings) -> fit.Evaluator:
+    """The Evaluator of this campaign in this worker process, built once per campaign (its
+    nominal runs and prepared data) rather than once per fit task; evaluation is
+    deterministic, so reuse changes no result."""
+    key = (str(campaign.directory), repr(settings), tuple(r.name for r in campaign.runs))
+    if key not in _WORKER_EVALUATOR:
+        _WORKER_EVALUATOR.clear()
+        _WORKER_EVALUATOR[key] = fit.Evaluator(campaign, settings)
+    return _WORKER_EVALUATOR[key]
+
+
 def _fit_task(campaign, settings, key, system: str, features: dict, starts=None,
               max_nfev=None) -> dict:
     """Worker entry point: fit one cause form or combination (runs in a separate process;
     ``system`` is the system's registry name, which pickles where a SystemSpec does not)."""
-    ev = fit.Evaluator(campaign, settings)
+    ev = _worker_evaluator(campaign, settings)
+    n0, t0 = ev.n_sims, ev.sim_time_s
     out = fit.fit_cause(ev, _cause_of(key, system), features, starts=starts, max_nfev=max_nfev)
     out["key"] = key
-    out["n_sims"] = ev.n_sims
-    out["sim_time_s"] = ev.sim_time_s
+    out["n_sims"] = ev.n_sims - n0
+    out["sim_time_s"] = ev.sim_time_s - t0
     for k in ("calibrate", "validate"):  # traces are large; the parent re-evaluates
         if k in out:
             out[k].traces = {}
@@ -82,9 +97,10 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
-             report: bool = True, iso: bool = True) -> dict:
+             report: bool = True, iso: bool = False) -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
-    ``out_dir`` when given. ``causes``: restrict to these cause ids."""
+    ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
+    ratings of the held-out runs in the report (costly: ~2 s per channel and run)."""
     t_start = time.perf_counter()
     camp = load_campaign(campaign_dir)
     if out_dir is not None:

@@ -172,7 +172,8 @@ def write_report(out: Path, camp, ev, doc: dict, base, base_val, iso: bool = Tru
     lines += ["", "Gauge gains (baseline fit): " + ", ".join(
         f"{k} {v:.3f}" for k, v in doc["nuisance"]["gains"].items()), "",
         "## Metrics per run and channel", "",
-        "ISO 18571 is rated on the validate (held-out) runs; n/a on calibrate runs.", "",
+        ("ISO 18571 is rated on the validate (held-out) runs; n/a on calibrate runs." if iso else
+         "ISO 18571: not rated (`flexland diagnose ... --iso` rates the held-out runs)."), "",
         "| run | channel | model | NRMSE | peak error | peak-time error [ms] | S&G M | S&G P | S&G C | ISO 18571 |",
         "|---|---|---|---|---|---|---|---|---|---|"]
     for model, per_run in metrics.items():

@@ -226,7 +226,7 @@ def two_effect_sized(seed: int, cseed: int, n_runs: int = 3, record_s: float = 0
         sign = 1.0 if rng.random() < 0.5 else -1.0
         floor = dominance * min_snr
         snr_main = effect_snrs(Scenario("m", main, t_main), cs, n_runs, record_s,
-                               stop=lambda w: w["all"] < floor, cache=cache)["all"]
+                               stop=lambda w, f=floor: w["all"] < f, cache=cache)["all"]
         if snr_main < floor:
             continue
         hi = snr_main / dominance
