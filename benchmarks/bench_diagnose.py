@@ -31,11 +31,11 @@ from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, bu
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
-STUDY_SINGLE_SEEDS = tuple(range(7))  # x 5 causes
+STUDY_SINGLE_SEEDS = tuple(range(6))  # x 5 causes
 STUDY_TWO_SEEDS = tuple(range(10))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS)
 STUDY_NULL_SEEDS = tuple(range(30))
 RESULTS = Path(__file__).parent / "results"
-STUDY_CONCURRENT = 2  # campaigns diagnosed at a time (1 fit process each) on 2 cores
+STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
 
 
 def fig(name, value, unit, definition, target=None, kind="accuracy", limit=None):
@@ -139,9 +139,15 @@ def _scenarios() -> list:
     draws (effect, nominal rig, sensors) are redrawn until the effect reaches MIN_SNR in the
     weakest run; two-effect campaigns size the secondary to [MIN_SNR, main SNR / DOMINANCE]
     (tests/support/diagnosis_scenarios.py)."""
-    out = [("single", c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
-    out += [("two", None, s, 500 + s) for s in STUDY_TWO_SEEDS]
-    out += [("null", None, s, 700 + s) for s in STUDY_NULL_SEEDS]
+    single = [("single", c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
+    two = [("two", None, s, 500 + s) for s in STUDY_TWO_SEEDS]
+    null = [("null", None, s, 700 + s) for s in STUDY_NULL_SEEDS]
+    # interleaved (effects and nulls alternate), so that a study cut short stays balanced
+    out, groups = [], [single, null, two]
+    while any(groups):
+        for g in groups:
+            if g:
+                out.append(g.pop(0))
     return out
 
 
@@ -174,23 +180,33 @@ def _log_row(r, log) -> None:
             f"{r['wall_s']:.0f} s (load {r['load_avg_1min']:.1f})")
 
 
-def study(specs, log=None, concurrent: int = 1) -> list:
+def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
     """Rows of the study specs; ``concurrent`` > 1: that many campaigns at a time, each
-    diagnosed with one fit process (the same fits, serially: the same results)."""
+    diagnosed with one fit process (the same fits, serially: the same results).
+    ``rows_file``: each row appended as a JSON line when it is done."""
+    def keep(row):
+        _log_row(row, log)
+        if rows_file is not None:
+            with open(rows_file, "a") as f:
+                f.write(json.dumps(row, default=str) + "\n")
+
+    rows = []
     if concurrent <= 1:
-        rows = []
         for spec in specs:
             rows.append(study_task(spec))
-            _log_row(rows[-1], log)
+            keep(rows[-1])
         return rows
+    import concurrent.futures as cf
+
     from flexland.study.executors import process_pool
     pool = process_pool(concurrent)
     try:
-        futs = [pool.submit(study_task, spec, 1) for spec in specs]
-        rows = []
-        for f in futs:
-            rows.append(f.result())
-            _log_row(rows[-1], log)
+        futs = {pool.submit(study_task, spec, 1): i for i, spec in enumerate(specs)}
+        done = {}
+        for f in cf.as_completed(futs):
+            done[futs[f]] = f.result()
+            keep(done[futs[f]])
+        rows = [done[i] for i in range(len(specs))]
     finally:
         pool.shutdown()
     return rows
@@ -302,15 +318,20 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
         return _smoke_figs()
     t0 = time.perf_counter()
     load0 = _load()
-    wall5 = _timing_5run()
-    rows = study(_scenarios(), log=lambda m: print(m, file=sys.stderr, flush=True),
-                 concurrent=STUDY_CONCURRENT)
-    summ = summarise(rows)
     out = Path(out_dir) if out_dir else RESULTS
     out.mkdir(parents=True, exist_ok=True)
+    rows_file = out / "diagnose_study_rows.jsonl"
+    rows_file.unlink(missing_ok=True)
+    rows = study(_scenarios(), log=lambda m: print(m, file=sys.stderr, flush=True),
+                 concurrent=STUDY_CONCURRENT, rows_file=rows_file)
+    study_wall = time.perf_counter() - t0
+    load5 = _load()
+    wall5 = _timing_5run()  # after the study (the CLI timing alone, 2 workers)
+    summ = summarise(rows)
     doc = {"command": "python -m benchmarks --only diagnose --out DIR", "n_runs": N_RUNS,
            "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
-           "load_avg_1min_at_start": load0, "study_wall_s": time.perf_counter() - t0, "rows": rows}
+           "load_avg_1min_at_start": load0, "load_avg_1min_before_5run": load5,
+           "study_concurrent_campaigns": STUDY_CONCURRENT, "study_wall_s": study_wall, "rows": rows}
     (out / "diagnose_study.json").write_text(json.dumps(doc, indent=2, default=str))
     _figure(rows, summ, out / "diagnose_study.png")
     cm = confusion_markdown(summ["confusion"])
@@ -334,7 +355,7 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
             f"1 fit process each; shared machine, load {load0:.1f} at start)", None, kind="speed"),
         fig("diagnose_5run_wall_s", wall5, "s",
             "wall time of `flexland diagnose CAMP --out DIR` (fits, pair fits, report, figures; ISO 18571 "
-            f"only with --iso) on a 5-run independent-truth campaign, 2 workers, load {load0:.1f} at start",
+            f"only with --iso) on a 5-run independent-truth campaign, 2 workers, load {load5:.1f} at start",
             120.0, kind="speed"),
     ]
 
