@@ -327,11 +327,18 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     study_wall = time.perf_counter() - t0
     load5 = _load()
     wall5 = _timing_5run()  # after the study (the CLI timing alone, 2 workers)
+    return write_study(out, rows, {"command": "python -m benchmarks --only diagnose --out DIR",
+                                   "load_avg_1min_at_start": load0, "study_wall_s": study_wall},
+                       wall5, load5)
+
+
+def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
+    """diagnose_study.json and .png from the rows; the benchmark figures."""
     summ = summarise(rows)
-    doc = {"command": "python -m benchmarks --only diagnose --out DIR", "n_runs": N_RUNS,
-           "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
-           "load_avg_1min_at_start": load0, "load_avg_1min_before_5run": load5,
-           "study_concurrent_campaigns": STUDY_CONCURRENT, "study_wall_s": study_wall, "rows": rows}
+    load0 = meta.get("load_avg_1min_at_start", float("nan"))
+    doc = {**meta, "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
+           "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
+           "n_planned": len(_scenarios()), "rows": rows}
     (out / "diagnose_study.json").write_text(json.dumps(doc, indent=2, default=str))
     _figure(rows, summ, out / "diagnose_study.png")
     cm = confusion_markdown(summ["confusion"])
@@ -353,6 +360,8 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
         fig("diagnose_study_median_wall_s", summ["wall_s_median"], "s",
             f"median wall time per {N_RUNS}-run campaign of the study ({STUDY_CONCURRENT} campaigns at a time, "
             f"1 fit process each; shared machine, load {load0:.1f} at start)", None, kind="speed"),
+        fig("diagnose_study_campaigns", len(rows), "1",
+            f"campaigns in the study (of {len(_scenarios())} planned)", None),
         fig("diagnose_5run_wall_s", wall5, "s",
             "wall time of `flexland diagnose CAMP --out DIR` (fits, pair fits, report, figures; ISO 18571 "
             f"only with --iso) on a 5-run independent-truth campaign, 2 workers, load {load5:.1f} at start",
@@ -378,6 +387,20 @@ if __name__ == "__main__":
                "load_avg_1min_before": load0, "load_avg_1min_after": load1, "cpu_count": os.cpu_count()}
         (RESULTS / "diagnose" / "timing_5run.json").write_text(json.dumps(doc, indent=2))
         print(json.dumps(doc))
+    elif sys.argv[1:2] == ["from-rows"]:  # a study cut short: summarise its streamed rows
+        import benchmarks.__main__ as bm
+        out = Path(sys.argv[2])
+        rows = [json.loads(line) for line in (out / "diagnose_study_rows.jsonl").read_text().splitlines()]
+        t5 = json.loads((RESULTS / "diagnose" / "timing_5run.json").read_text())
+        figs = write_study(out, rows, {"command": "python -m benchmarks --only diagnose --out DIR (cut short; "
+                                                  "summarised by python -m benchmarks.bench_diagnose from-rows DIR)"},
+                           t5["wall_5run_campaign_s"], t5["load_avg_1min_before"])
+        for f in figs:
+            f["benchmark"] = "bench_diagnose"
+        doc = {"machine": bm.machine_info(), "versions": bm.versions(), "smoke": False, "figures": figs,
+               "failures": [], "durations_s": {}}
+        (out / "benchmarks.json").write_text(json.dumps(doc, indent=2, default=str))
+        (out / "benchmarks.md").write_text(bm.to_markdown(doc))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study
         path = RESULTS / "diagnose_null_calibration.json"
         res = json.loads(path.read_text())
