@@ -151,6 +151,20 @@ def _scenarios() -> list:
     return out
 
 
+def _spec_of(row) -> tuple:
+    """The study spec a row came from (by its scenario name and campaign seed)."""
+    for spec in _scenarios():
+        kind, cause, s, seed = spec
+        name = row["scenario"]
+        if kind == "null" and name.startswith("null_") and name.endswith(f"_s{s}"):
+            return spec
+        if kind == "two" and name.startswith("two_") and name.endswith(f"_s{s}"):
+            return spec
+        if kind == "single" and name.startswith(cause + "_") and name.endswith(f"_s{s}"):
+            return spec
+    return ()
+
+
 def make_scenario(spec):
     """(scenario, campaign seed, sizing or None) of a study spec."""
     kind, cause, s, seed = spec
@@ -390,7 +404,15 @@ if __name__ == "__main__":
     elif sys.argv[1:2] == ["from-rows"]:  # a study cut short: summarise its streamed rows
         import benchmarks.__main__ as bm
         out = Path(sys.argv[2])
-        rows = [json.loads(line) for line in (out / "diagnose_study_rows.jsonl").read_text().splitlines()]
+        rows, seen = [], set()  # every streamed rows file of DIR (a study run in parts), once each
+        for f in sorted(out.glob("diagnose_study_rows*.jsonl")):
+            for line in f.read_text().splitlines():
+                r = json.loads(line)
+                if (r["scenario"], r["seed"]) not in seen:
+                    seen.add((r["scenario"], r["seed"]))
+                    rows.append(r)
+        order = {spec: i for i, spec in enumerate(_scenarios())}
+        rows.sort(key=lambda r: order.get(_spec_of(r), len(order)))
         t5 = json.loads((RESULTS / "diagnose" / "timing_5run.json").read_text())
         figs = write_study(out, rows, {"command": "python -m benchmarks --only diagnose --out DIR (cut short; "
                                                   "summarised by python -m benchmarks.bench_diagnose from-rows DIR)"},
@@ -401,6 +423,10 @@ if __name__ == "__main__":
                "failures": [], "durations_s": {}}
         (out / "benchmarks.json").write_text(json.dumps(doc, indent=2, default=str))
         (out / "benchmarks.md").write_text(bm.to_markdown(doc))
+    elif sys.argv[1:2] == ["rows"]:  # a part of the study: rows FILE [--reverse] [--concurrent N]
+        specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
+        n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
+        study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study
         path = RESULTS / "diagnose_null_calibration.json"
         res = json.loads(path.read_text())

@@ -1,0 +1,78 @@
+"""Markdown of a committed diagnosis study (``benchmarks/results/diagnose/diagnose_study.json``)
+for docs/diagnosis.md: ``python -m benchmarks.diagnose_report [PATH]``."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from benchmarks.bench_diagnose import CAUSE_IDS, RESULTS, confusion_markdown
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f} %"
+
+
+def markdown(doc: dict) -> str:
+    s = doc["summary"]
+    rows = doc["rows"]
+    eff = [r for r in rows if r["expected"]]
+    two = [r for r in eff if r["secondary"]]
+    nulls = [r for r in rows if not r["expected"]]
+    n_ok = sum(r["named"] == r["expected"] for r in eff)
+    n_fp = sum(r["named"] is not None for r in nulls)
+    g = s["gains"]
+    q = (g[len(g) // 4], g[(3 * len(g)) // 4]) if g else (0.0, 0.0)
+    lines = [
+        f"{len(rows)} of {doc.get('n_planned', len(rows))} planned campaigns; study wall time "
+        f"{doc.get('study_wall_s', float('nan')) / 60:.0f} min, {doc.get('study_concurrent_campaigns', 1)} "
+        f"campaigns at a time (1 fit process each), 1-min load average "
+        f"{doc.get('load_avg_1min_at_start', float('nan')):.1f} at the start; "
+        f"loads during the run {min(r['load_avg_1min'] for r in rows):.0f}–{max(r['load_avg_1min'] for r in rows):.0f}.",
+        "",
+        "| figure | value | goal |", "|---|---|---|",
+        f"| top-1 over {len(eff)} effect campaigns | {_pct(s['top1_accuracy'])} ({n_ok}/{len(eff)}) | ≥ 95 % |",
+        f"| top-1, single-cause only | {_pct(s['top1_single'])} | |",
+        f"| top-1, two-effect (main cause) | {_pct(s['top1_two_effect'])} | |",
+        f"| null false positives | {_pct(s['null_false_positive_rate'])} ({n_fp}/{len(nulls)}) | ≤ 5 % |",
+        f"| median gain (validate error beyond noise, correctly named) | {s['median_gain']:.2f} "
+        f"(quartiles {q[0]:.2f}–{q[1]:.2f}, min {min(g) if g else 0:.2f}) | ≥ 0.8 |",
+        f"| secondary cause ranked 2nd (two-effect) | {_pct(s['secondary_second'])} "
+        f"({sum(r['rank2'] == r['secondary'] for r in two)}/{len(two)}) | ≥ 80 % |",
+        f"| secondary named by the pair fit (dBIC > 10 over the main alone) | {_pct(s['secondary_named'])} | |",
+        f"| wall time per 3-run campaign (median / max) | {s['wall_s_median']:.0f} s / {s['wall_s_max']:.0f} s | |",
+        f"| wall time, 5-run campaign as the CLI runs it (report, figures; no ISO) | "
+        f"{doc['wall_5run_campaign_s']:.0f} s at load {doc.get('load_avg_1min_before_5run', float('nan')):.1f} | ≤ 120 s |",
+        f"| weakest effect (SNR, weakest run) | {s['snr_weakest_min']:.1f} | ≥ 5 by design |",
+        "", "Confusion (single-cause campaigns, hidden × named):", "",
+        confusion_markdown(s["confusion"]), "",
+    ]
+    forms: dict = {}
+    for r in eff:
+        if not r["secondary"]:
+            forms.setdefault((r["expected"], r["form"]), []).append(r["named"] == r["expected"])
+    lines += ["Per hidden form: " + "; ".join(f"{c} {f}: {sum(v)}/{len(v)}" for (c, f), v in sorted(forms.items())), ""]
+    lines += ["Two-effect campaigns (main + secondary → named, rank 2, SNRs):", ""]
+    for r in two:
+        sn = r.get("sizing", {}).get("snr", {}) if r.get("sizing") else {}
+        lines.append(f"- {r['scenario']}: named {r['named']}, 2nd {r['rank2']}"
+                     + (" (pair fit)" if r.get("named_secondary") == r["secondary"] else "")
+                     + ", SNR " + ", ".join(f"{k} {v:.1f}" for k, v in sn.items()))
+    miss = [r for r in eff if r["named"] != r["expected"]]
+    lines += ["", "Misses:" if miss else "Misses: none.", ""]
+    lines += [f"- {r['scenario']} (SNR {r['snr_weakest_run']:.1f}) → {r['named']}: {r['reason']}" for r in miss]
+    fps = [r for r in nulls if r["named"] is not None]
+    lines += ["", "False positives:" if fps else "False positives: none.", ""]
+    lines += [f"- {r['scenario']} → {r['named']}: {r['reason']}" for r in fps]
+    sec_miss = [r for r in two if r["rank2"] != r["secondary"]]
+    if sec_miss:
+        lines += ["", "Secondary not ranked 2nd:", ""]
+        lines += [f"- {r['scenario']}: 2nd {r['rank2']}; "
+                  + ", ".join(f"{c['cause']} dBIC {c['delta_bic']:.0f}" for c in r["causes"][:4]) for r in sec_miss]
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    path = Path(sys.argv[1]) if len(sys.argv) > 1 else RESULTS / "diagnose" / "diagnose_study.json"
+    assert CAUSE_IDS
+    print(markdown(json.loads(path.read_text())))
