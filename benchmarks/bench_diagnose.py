@@ -50,7 +50,7 @@ def _load() -> float:
 
 
 def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
-                 sizing: dict | None = None, workers: int = 2) -> dict:
+                 sizing: dict | None = None, workers: int = 2, partners: str = "top") -> dict:
     """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
     if sizing is None:
         d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
@@ -59,7 +59,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
         snr = (min(sizing["snr"].values()) if scn.secondary else sizing["snr"]["all"]) if scn.expected else 0.0
     t0 = time.perf_counter()
     try:
-        doc = diagnose(d, None, workers=workers, report=False, quiet=True)
+        doc = diagnose(d, None, workers=workers, report=False, quiet=True, partners=partners)
     except Exception as exc:  # a crash is a result of the study, not the end of it
         return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
                 "form": scn.form, "snr_weakest_run": snr, "named": "error", "named_form": None,
@@ -427,6 +427,21 @@ if __name__ == "__main__":
         specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
         n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
         study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
+    elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again, pair fits with all partners
+        want = set(sys.argv[2:])
+        rows = []
+        for spec in _scenarios():
+            scn, seed, sizing = make_scenario(spec)
+            if scn.name in want:
+                with tempfile.TemporaryDirectory() as tmp:
+                    rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners="all"))
+                print(f"{scn.name}: named {rows[-1]['named']}, 2nd {rows[-1]['rank2']} (secondary "
+                      f"{scn.secondary})", file=sys.stderr, flush=True)
+        (RESULTS / "diagnose" / "whatif_partners_all.json").write_text(json.dumps(
+            {"command": "python -m benchmarks.bench_diagnose whatif-partners " + " ".join(sorted(want)),
+             "what": "exploratory, not the pre-registered rule: study campaigns rediagnosed with two-cause "
+                     "fits of the top cause with every other candidate (diagnose(partners='all'))",
+             "rows": rows}, indent=2, default=str))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study
         path = RESULTS / "diagnose_null_calibration.json"
         res = json.loads(path.read_text())

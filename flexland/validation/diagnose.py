@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flexland.errors import UserInputError
 from flexland.results import check_output_dir, write_json
 from flexland.study.executors import process_pool
 from flexland.validation import fit
@@ -97,11 +98,17 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
-             report: bool = True, iso: bool = False) -> dict:
+             report: bool = True, iso: bool = False, partners: str = "top") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
-    ratings of the held-out runs in the report (costly: ~2 s per channel and run)."""
+    ratings of the held-out runs in the report (costly: ~2 s per channel and run).
+    ``partners``: the two-cause fits pair the top cause with the next N_COMBO_PARTNERS
+    candidates of positive dBIC (``"top"``, the frozen rule) or with every other candidate
+    (``"all"``: finds a secondary that the main effect masks in the single fits; not yet
+    covered by a null study, so not the default)."""
     t_start = time.perf_counter()
+    if partners not in ("top", "all"):
+        raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
     camp = load_campaign(campaign_dir)
     if out_dir is not None:
         check_output_dir(out_dir)  # before the fits, not after them
@@ -173,9 +180,10 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         top = ranking[0] if ranking else None
         pairs = None
         if top and top["delta_bic"] > MIN_DELTA_BIC and len(ranking) > 1:
-            partners = [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2]
-            jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in partners]
-            _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in partners)}", quiet)
+            chosen = (ranking[1:] if partners == "all" else
+                      [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2])
+            jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
+            _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
             compete.rank_secondary(ranking, pairs, MIN_DELTA_BIC)
     finally:
