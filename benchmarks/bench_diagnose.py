@@ -430,7 +430,7 @@ if __name__ == "__main__":
     elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again, pair fits with all partners
         want = set(sys.argv[2:])
         rows = []
-        for spec in _scenarios():
+        for spec in [_spec_of({"scenario": n}) for n in sorted(want)]:
             scn, seed, sizing = make_scenario(spec)
             if scn.name in want:
                 with tempfile.TemporaryDirectory() as tmp:
