@@ -429,7 +429,9 @@ if __name__ == "__main__":
         study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
     elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again, pair fits with all partners
         want = set(sys.argv[2:])
-        rows = []
+        path = RESULTS / "diagnose" / "whatif_partners_all.json"
+        prev = json.loads(path.read_text())["rows"] if path.exists() else []
+        rows = [r for r in prev if r["scenario"] not in want]  # earlier what-if rows are kept
         for spec in [_spec_of({"scenario": n}) for n in sorted(want)]:
             scn, seed, sizing = make_scenario(spec)
             if scn.name in want:
@@ -437,8 +439,8 @@ if __name__ == "__main__":
                     rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners="all"))
                 print(f"{scn.name}: named {rows[-1]['named']}, 2nd {rows[-1]['rank2']} (secondary "
                       f"{scn.secondary})", file=sys.stderr, flush=True)
-        (RESULTS / "diagnose" / "whatif_partners_all.json").write_text(json.dumps(
-            {"command": "python -m benchmarks.bench_diagnose whatif-partners " + " ".join(sorted(want)),
+        path.write_text(json.dumps(
+            {"command": "python -m benchmarks.bench_diagnose whatif-partners " + " ".join(sorted(r["scenario"] for r in rows)),
              "what": "exploratory, not the pre-registered rule: study campaigns rediagnosed with two-cause "
                      "fits of the top cause with every other candidate (diagnose(partners='all'))",
              "rows": rows}, indent=2, default=str))
