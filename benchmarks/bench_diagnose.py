@@ -373,7 +373,9 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
             f"fit in {100 * summ['secondary_named']:.0f} %)", 0.8),
         fig("diagnose_study_median_wall_s", summ["wall_s_median"], "s",
             f"median wall time per {N_RUNS}-run campaign of the study ({STUDY_CONCURRENT} campaigns at a time, "
-            f"1 fit process each; shared machine, load {load0:.1f} at start)", None, kind="speed"),
+            f"1 fit process each; shared machine, " + (f"load {load0:.1f} at start)" if load0 == load0 else
+            f"loads {min(r['load_avg_1min'] for r in rows):.0f}-{max(r['load_avg_1min'] for r in rows):.0f} "
+            "during the run)"), None, kind="speed"),
         fig("diagnose_study_campaigns", len(rows), "1",
             f"campaigns in the study (of {len(_scenarios())} planned)", None),
         fig("diagnose_5run_wall_s", wall5, "s",

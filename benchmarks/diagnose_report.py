@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from benchmarks.bench_diagnose import CAUSE_IDS, RESULTS, confusion_markdown
+from tests.support.diagnosis_scenarios import MAX_DRAWS
 
 
 def _pct(x: float) -> str:
@@ -25,10 +26,8 @@ def markdown(doc: dict) -> str:
     q = (g[len(g) // 4], g[(3 * len(g)) // 4]) if g else (0.0, 0.0)
     lines = [
         f"{len(rows)} of {doc.get('n_planned', len(rows))} planned campaigns; study wall time "
-        f"{doc.get('study_wall_s', float('nan')) / 60:.0f} min, {doc.get('study_concurrent_campaigns', 1)} "
-        f"campaigns at a time (1 fit process each), 1-min load average "
-        f"{doc.get('load_avg_1min_at_start', float('nan')):.1f} at the start; "
-        f"loads during the run {min(r['load_avg_1min'] for r in rows):.0f}–{max(r['load_avg_1min'] for r in rows):.0f}.",
+        f"{doc.get('study_wall_s', float('nan')) / 60:.0f} min; 1-min load average at the end of each campaign "
+        f"{min(r['load_avg_1min'] for r in rows):.0f}–{max(r['load_avg_1min'] for r in rows):.0f}.",
         "",
         "| figure | value | goal |", "|---|---|---|",
         f"| top-1 over {len(eff)} effect campaigns | {_pct(s['top1_accuracy'])} ({n_ok}/{len(eff)}) | ≥ 95 % |",
@@ -44,6 +43,8 @@ def markdown(doc: dict) -> str:
         f"| wall time, 5-run campaign as the CLI runs it (report, figures; no ISO) | "
         f"{doc['wall_5run_campaign_s']:.0f} s at load {doc.get('load_avg_1min_before_5run', float('nan')):.1f} | ≤ 120 s |",
         f"| weakest effect (SNR, weakest run) | {s['snr_weakest_min']:.1f} | ≥ 5 by design |",
+        f"| effects that did not reach 5σ within {MAX_DRAWS} draws | "
+        f"{', '.join(s['sizing_draws']['not_reached']) or 'none'} | |",
         "", "Confusion (single-cause campaigns, hidden × named):", "",
         confusion_markdown(s["confusion"]), "",
     ]
