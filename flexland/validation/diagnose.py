@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flexland.errors import UserInputError
 from flexland.results import check_output_dir, write_json
 from flexland.study.executors import process_pool
 from flexland.validation import fit
@@ -53,15 +54,30 @@ def _progress(msg: str, quiet: bool) -> None:
 _cause_of = cause_from_key
 
 
+_WORKER_EVALUATOR: dict = {}  # per worker process: the last campaign's Evaluator
+
+
+def _worker_evaluator(campaign, settings) -> fit.Evaluator:
+    """The Evaluator of this campaign in this worker process, built once per campaign (its
+    nominal runs and prepared data) rather than once per fit task; evaluation is
+    deterministic, so reuse changes no result."""
+    key = (str(campaign.directory), repr(settings), tuple(r.name for r in campaign.runs))
+    if key not in _WORKER_EVALUATOR:
+        _WORKER_EVALUATOR.clear()
+        _WORKER_EVALUATOR[key] = fit.Evaluator(campaign, settings)
+    return _WORKER_EVALUATOR[key]
+
+
 def _fit_task(campaign, settings, key, system: str, features: dict, starts=None,
               max_nfev=None) -> dict:
     """Worker entry point: fit one cause form or combination (runs in a separate process;
     ``system`` is the system's registry name, which pickles where a SystemSpec does not)."""
-    ev = fit.Evaluator(campaign, settings)
+    ev = _worker_evaluator(campaign, settings)
+    n0, t0 = ev.n_sims, ev.sim_time_s
     out = fit.fit_cause(ev, _cause_of(key, system), features, starts=starts, max_nfev=max_nfev)
     out["key"] = key
-    out["n_sims"] = ev.n_sims
-    out["sim_time_s"] = ev.sim_time_s
+    out["n_sims"] = ev.n_sims - n0
+    out["sim_time_s"] = ev.sim_time_s - t0
     for k in ("calibrate", "validate"):  # traces are large; the parent re-evaluates
         if k in out:
             out[k].traces = {}
@@ -82,10 +98,17 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
-             report: bool = True, iso: bool = True) -> dict:
+             report: bool = True, iso: bool = False, partners: str = "top") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
-    ``out_dir`` when given. ``causes``: restrict to these cause ids."""
+    ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
+    ratings of the held-out runs in the report (costly: ~2 s per channel and run).
+    ``partners``: the two-cause fits pair the top cause with the next N_COMBO_PARTNERS
+    candidates of positive dBIC (``"top"``, the frozen rule) or with every other candidate
+    (``"all"``: finds a secondary that the main effect masks in the single fits; not yet
+    covered by a null study, so not the default)."""
     t_start = time.perf_counter()
+    if partners not in ("top", "all"):
+        raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
     camp = load_campaign(campaign_dir)
     if out_dir is not None:
         check_output_dir(out_dir)  # before the fits, not after them
@@ -157,9 +180,10 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         top = ranking[0] if ranking else None
         pairs = None
         if top and top["delta_bic"] > MIN_DELTA_BIC and len(ranking) > 1:
-            partners = [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2]
-            jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in partners]
-            _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in partners)}", quiet)
+            chosen = (ranking[1:] if partners == "all" else
+                      [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2])
+            jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
+            _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
             compete.rank_secondary(ranking, pairs, MIN_DELTA_BIC)
     finally:
