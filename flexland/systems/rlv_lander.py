@@ -36,7 +36,8 @@ from flexland.systems.rlv_sea import Sea, check_sea_end_time
 from flexland.systems.sections import (BUFFER_LIMITS, Buffer, Friction, Ground, Limits, Reference,
                                       Simulation, buffer_ground_causes, buffer_headline,
                                       footpad_friction_cause)
-from flexland.systems.spec import G0, CauseModel, ChannelSpec, Metric, SystemSpec, get_dotted
+from flexland.systems.spec import (G0, CauseModel, ChannelSpec, Metric, RecordWindow, SystemSpec,
+                                   get_dotted)
 
 N_LEGS = 4
 LANDING_FORMS = ("all_legs", "1-2-1", "2-2")
@@ -423,6 +424,11 @@ SYSTEM = SystemSpec(
             "structural_flexibility": CauseModel(model="flexible"),  # rigid -> FFRF legs
             "footpad_friction": footpad_friction_cause()},
     cause_notes={"elastomer_hysteresis": "no elastomer element in the oleo-pneumatic buffers"},
+    # drop campaigns (cases/studies/rlv_diagnose_campaigns.py): run i drops at value i mod 3
+    campaign_conditions={"touchdown.vertical_velocity_m_s": (2.0, 1.5, 2.5)},
+    # the impact window: accel and strut-load peaks (5-40 ms) and most of the stroke rise;
+    # a flexible fit evaluation costs ~15 s per run at this length (0.45 s: ~25 s)
+    record=RecordWindow(window_s=0.25),
     mode_count_key="leg.n_modes",
     mode_count_max_key="leg.reduction_modes",
     convergence_metrics=("peak_strut_force_n", "peak_accel_g"),

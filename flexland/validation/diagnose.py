@@ -156,8 +156,12 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         ranking.sort(key=lambda e: (not e["eligible"], -e["delta_bic"]))
         top = ranking[0] if ranking else None
         pairs = None
-        if top and top["delta_bic"] > MIN_DELTA_BIC and len(ranking) > 1:
-            partners = [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2]
+        # pairs only of causes on the same model: a model switch (e.g. to a flexible model)
+        # has no parameters to combine with the other causes' overrides (causes.combined)
+        same = ([e for e in ranking[1:] if _cause_of(e["key"], spec).model
+                 == _cause_of(top["key"], spec).model] if top else [])
+        if top and top["delta_bic"] > MIN_DELTA_BIC and same:
+            partners = [e for e in same if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or same[:1]
             jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in partners]
             _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in partners)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]

@@ -1,0 +1,177 @@
+"""Does `flexland diagnose` name flexibility of the legs on the seed-000 four-leg lander when the
+truth has it, and nothing when it does not? (issue 15 item 6)
+
+Synthetic drop campaigns of ``cases/rlv_all_legs.toml`` (fit model: the case's rigid lander;
+the catalog's causes compete as usual: gas exponent, orifice, seal, ground, footpad friction,
+and ``structural_flexibility`` = the case's flexible model). The truth is the variant of
+:mod:`flexland.engine.exudyn.rlv_truth`, never the fit model with a catalog override:
+
+* *effect* campaigns: flexible legs of another discretisation (part meshes 0.8x the case's
+  element size, 12 or 16 CB modes instead of 8, constant modal damping 2-5 % instead of the
+  ADAMS-default scheme, leg modulus x 0.90-0.98), drawn per campaign from its seed;
+* *null* campaigns: the rigid lander;
+* both: unknown leg-height offsets 0-2 mm per leg, time step 1e-4 s (fit: 2e-4 s), and the
+  sensor chain of :mod:`flexland.validation.sensors` (Butterworth/Bessel anti-alias of order
+  1-4 and cut-off 250-1000 Hz, gauge gains N(1, 1.5 %), noise 0.4-1.5 % of range, 20-60 ms
+  pre-trigger, 2 kHz); ``null_gain`` has a 6 % gauge error on leg 1's load cell.
+
+Channels a lander drop test measures: body acceleration, strut load and buffer stroke per leg.
+Runs: touchdown at 2.0 and 1.5 m/s calibrate, 2.5 m/s validate (``SystemSpec.campaign_conditions``),
+records 0.32 s after touchdown (diagnosis window 0.25 s, ``SystemSpec.record``).
+
+    python cases/studies/rlv_diagnose_campaigns.py --out cases/studies/results/rlv_diagnosis [--smoke]
+    python cases/studies/rlv_diagnose_campaigns.py --out cases/studies/results/rlv_diagnosis --ci
+
+writes ``campaigns/<name>/`` (campaign.toml, run CSVs, truth.json, which diagnose never reads),
+``diagnosis/<name>/`` (diagnosis.json, report) and ``rlv_diagnosis.json`` (summary + one row
+per campaign). ``--ci``: the two small campaigns the CI test diagnoses
+(tests/validation/test_rlv_diagnosis.py): one calibrate and one validate run of 0.2 s, against
+``ci_case.toml`` (the case with coarse copies of the part meshes, so a cold CB cache reduces
+them in seconds).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+
+from flexland.api import diagnose, get_system
+from flexland.engine.exudyn.rlv_truth import draw_truth, simulate_truth
+from flexland.validation.sensors import SensorChain, draw_sensors, write_campaign
+
+HERE = Path(__file__).resolve().parent
+CASE = str((HERE.parent / "rlv_all_legs.toml").resolve())
+SPEC = get_system("rlv_lander")
+CAUSE = "structural_flexibility"
+CHANNELS = ("accel",) + SPEC.family("strut_force") + SPEC.family("stroke")
+ROLES = ("calibrate", "calibrate", "validate")
+RECORD_S = 0.32
+# name -> (truth has flexible legs, seed, gauge-gain errors)
+CAMPAIGNS = {
+    "flex_a": (True, 61, {}),
+    "null_a": (False, 71, {}),
+    "flex_b": (True, 62, {}),
+    "null_gain": (False, 73, {"strut_force_1": 1.06}),
+    "flex_c": (True, 63, {}),
+    "null_b": (False, 72, {}),
+}
+SMOKE = ("flex_a", "null_a")
+CI = {"ci_flex": (True, 81, {}), "ci_null": (False, 82, {})}
+CI_RECORD_S = 0.2
+CI_CAUSES = ("orifice_damping", CAUSE)
+
+
+def make_campaign(name: str, out: Path) -> Path:
+    ci = name in CI
+    flexible, seed, gain_errors = (CI if ci else CAMPAIGNS)[name]
+    d = out / "campaigns" / name
+    if d.exists():
+        shutil.rmtree(d)
+    rng = np.random.default_rng(seed)
+    truth = draw_truth(rng, flexible)
+    chain = SensorChain(gain_errors=dict(gain_errors))
+    sensors = draw_sensors(chain, CHANNELS, rng)
+    key, values = next(iter(SPEC.campaign_conditions.items()))
+    n = 2 if ci else len(ROLES)
+    roles = ("calibrate", "validate") if ci else ROLES
+    case_src = str((out / "ci_case.toml").resolve()) if ci else CASE
+    runs = []
+    for i in range(n):
+        cond = {key: values[i % len(values)]}
+        t0 = time.perf_counter()
+        _, res = simulate_truth(case_src, cond, truth, CI_RECORD_S if ci else RECORD_S,
+                                out / "truth_parts")
+        print(f"{name}: run {i + 1} {cond} truth {'flexible' if flexible else 'rigid'} "
+              f"{time.perf_counter() - t0:.0f} s", flush=True)
+        runs.append((cond, roles[i], res))
+    doc = {"hidden": CAUSE if flexible else None, "truth": truth.as_dict(), "seed": seed,
+           "gain_errors": gain_errors, "truth_model": "flexland.engine.exudyn.rlv_truth"}
+    rel = os.path.relpath(case_src, d.resolve())  # relative: the committed campaign relocates
+    write_campaign(d, rel, runs, CHANNELS, sensors, doc, chain, rng,
+                   description=f"synthetic rlv drop campaign {name} (seed {seed}); truth in truth.json")
+    return d
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--smoke", action="store_true", help=f"only {', '.join(SMOKE)}")
+    ap.add_argument("--only", nargs="*", help="campaign names")
+    ap.add_argument("--reuse", action="store_true", help="diagnose existing campaign folders")
+    ap.add_argument("--make-only", action="store_true", help="write the campaigns, no diagnosis")
+    ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
+                    f"diagnosed with {', '.join(CI_CAUSES)}")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    table = CI if args.ci else CAMPAIGNS
+    names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
+    fname = ("rlv_diagnosis_ci.json" if args.ci else "rlv_diagnosis_smoke.json" if args.smoke
+             else "rlv_diagnosis.json")
+    (out / "diagnosis").mkdir(parents=True, exist_ok=True)
+    rows = []
+    for name in names:
+        t0 = time.perf_counter()
+        d = out / "campaigns" / name
+        if not (args.reuse and (d / "campaign.toml").is_file()):
+            d = make_campaign(name, out)
+        t_synth = time.perf_counter() - t0
+        if args.make_only:
+            continue
+        dd = out / "diagnosis" / name
+        if dd.exists():
+            shutil.rmtree(dd)
+        doc = diagnose(d, dd, workers=args.workers, iso=False,
+                       causes=list(CI_CAUSES) if args.ci else None)
+        truth = json.loads((d / "truth.json").read_text())
+        rows.append(row(name, doc, table[name][0], truth, t_synth))
+        print(json.dumps(rows[-1]), flush=True)
+        write_summary(out / fname, rows)  # after every campaign: a partial study keeps its rows
+    if rows:
+        print(json.dumps(write_summary(out / fname, rows)))
+    return 0
+
+
+def row(name: str, doc: dict, flexible: bool, truth: dict, t_synth) -> dict:
+    return {"campaign": name, "hidden": CAUSE if flexible else None, "truth": truth["truth"],
+            "named": doc["cause"], "gain": doc["gain"], "gain_raw": doc["gain_raw"],
+            "reason": doc["decision"]["reason"],
+            "baseline_validate_error": doc["baseline"]["validate_error"],
+            "extended_validate_error": doc["extended"]["validate_error"],
+            "causes": {e["cause"]: {"delta_bic": round(e["delta_bic"], 1), "score": round(e["score"], 3),
+                                    "validate_error": e["validate_error"], "form": e.get("form"),
+                                    "params": e["params"]} for e in doc["ranking"]},
+            "ranking": [e["cause"] for e in doc["ranking"]],
+            "separability": doc["separability"],
+            "artefact": ({"score": round(doc["artefacts"][0]["score"], 3),
+                          "delta_bic": round(doc["artefacts"][0]["delta_bic"], 1)}
+                         if doc["artefacts"] else None),
+            "synth_s": None if t_synth is None else round(t_synth, 1),
+            "diagnose_s": round(doc["wall_time_s"], 1)}
+
+
+def write_summary(path: Path, rows: list) -> dict:
+    effect = [r for r in rows if r["hidden"]]
+    null = [r for r in rows if not r["hidden"]]
+    gains = [r["gain"] for r in effect if r["named"] == r["hidden"]]
+    summary = {"correct": sum(r["named"] == r["hidden"] for r in effect), "n_effect": len(effect),
+               "wrong_cause": sum(r["named"] not in (None, r["hidden"]) for r in effect),
+               "missed": sum(r["named"] is None for r in effect),
+               "false_alarms": sum(r["named"] is not None for r in null), "n_null": len(null),
+               "median_gain_named": float(np.median(gains)) if gains else None,
+               "truth_model": "flexland.engine.exudyn.rlv_truth (flexible: 0.8x mesh, 12-16 modes, "
+                              "constant damping, modulus x0.90-0.98; null: rigid; both: leg-height "
+                              "offsets 0-2 mm, step 1e-4 s) + flexland.validation.sensors",
+               "fit_model": "exudyn rigid (structural_flexibility: the case's flexible model)",
+               "case": "rlv_all_legs", "channels": list(CHANNELS), "record_s": RECORD_S}
+    path.write_text(json.dumps({"summary": summary, "campaigns": rows}, indent=2) + "\n")
+    return summary
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
