@@ -105,6 +105,8 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="*", help="campaign names")
     ap.add_argument("--reuse", action="store_true", help="diagnose existing campaign folders")
     ap.add_argument("--make-only", action="store_true", help="write the campaigns, no diagnosis")
+    ap.add_argument("--collect", action="store_true", help="only gather the rows of the diagnoses "
+                    "already written under OUT/diagnosis (campaigns diagnosed in separate calls)")
     ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
                     f"diagnosed with {', '.join(CI_CAUSES)}")
     args = ap.parse_args(argv)
@@ -118,6 +120,11 @@ def main(argv=None) -> int:
     for name in names:
         t0 = time.perf_counter()
         d = out / "campaigns" / name
+        if args.collect:  # rows from the diagnoses already written (no computation)
+            doc = json.loads((out / "diagnosis" / name / "diagnosis.json").read_text())
+            truth = json.loads((d / "truth.json").read_text())
+            rows.append(row(name, doc, table[name][0], truth, None))
+            continue
         if not (args.reuse and (d / "campaign.toml").is_file()):
             d = make_campaign(name, out)
         t_synth = time.perf_counter() - t0
@@ -170,7 +177,32 @@ def write_summary(path: Path, rows: list) -> dict:
                "fit_model": "exudyn rigid (structural_flexibility: the case's flexible model)",
                "case": "rlv_all_legs", "channels": list(CHANNELS), "record_s": RECORD_S}
     path.write_text(json.dumps({"summary": summary, "campaigns": rows}, indent=2) + "\n")
+    plot_summary(path.with_suffix(".png"), rows)
     return summary
+
+
+def plot_summary(path: Path, rows: list) -> None:
+    """Validate error per cause (and baseline) for every campaign: one bar group each."""
+    import matplotlib.pyplot as plt
+
+    causes = sorted({c for r in rows for c in r["causes"]})
+    fig, ax = plt.subplots(figsize=(1.6 + 1.5 * len(rows), 3.8))
+    w = 0.8 / (len(causes) + 1)
+    for j, r in enumerate(rows):
+        vals = [r["baseline_validate_error"]] + [r["causes"].get(c, {}).get("validate_error") or 0.0
+                                                 for c in causes]
+        for k, v in enumerate(vals):
+            ax.bar(j + (k - len(causes) / 2) * w, 100 * v, w, color=f"C{k}",
+                   label=(["baseline (rigid)"] + causes)[k] if j == 0 else None)
+        ax.text(j, 0.2, f"named: {r['named'] or 'null'}", rotation=90, ha="center", va="bottom",
+                fontsize=7)
+    ax.set_xticks(range(len(rows)), [r["campaign"] for r in rows])
+    ax.set_ylabel("validate NRMSE [%]")
+    ax.set_title("rlv_all_legs: validate error per cause (truth: rlv_truth + sensor chain)", fontsize=9)
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

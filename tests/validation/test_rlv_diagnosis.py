@@ -57,9 +57,11 @@ def _committed(name: str) -> Path:
 
 @pytest.fixture(scope="module")
 def ci_docs():
-    # both campaigns in one fixture: the CB reduction of the coarse parts is paid once
-    return {name: diagnose(_committed(name), None, workers=2, causes=CI_CAUSES, quiet=True,
-                           report=False) for name in ("ci_flex", "ci_null")}
+    # both campaigns in one fixture: the CB reduction of the coarse parts is paid once; the
+    # null campaign against the flexible legs alone (the cause under test; CI time)
+    return {name: diagnose(_committed(name), None, workers=2, causes=causes, quiet=True,
+                           report=False)
+            for name, causes in (("ci_flex", CI_CAUSES), ("ci_null", [CAUSE]))}
 
 
 def test_flexible_truth_campaign_names_leg_flexibility(ci_docs):
@@ -81,3 +83,26 @@ def test_rigid_truth_campaign_names_nothing(ci_docs):
     assert doc["cause"] is None, doc["decision"]["reason"]
     rank = {e["cause"]: e for e in doc["ranking"]}
     assert rank[CAUSE]["score"] < 0  # the flexible legs make a rigid-truth campaign worse
+
+
+def test_committed_study_names_leg_flexibility_only_where_the_truth_has_it():
+    """The full study (all applicable causes compete; committed by the script): every
+    flexible-truth campaign names structural_flexibility, above every other cause in dBIC and
+    validate error; no rigid-truth campaign names a cause."""
+    path = RESULTS / "rlv_diagnosis.json"
+    if not path.is_file():
+        pytest.skip(f"{path} not committed (python cases/studies/rlv_diagnose_campaigns.py)")
+    study = json.loads(path.read_text())
+    rows = study["campaigns"]
+    assert {r["hidden"] for r in rows} == {CAUSE, None}
+    for r in rows:
+        truth = json.loads((RESULTS / "campaigns" / r["campaign"] / "truth.json").read_text())
+        assert truth["hidden"] == r["hidden"]  # the row's label is the truth model's
+        if r["hidden"]:
+            assert r["named"] == CAUSE, r["reason"]
+            flex = r["causes"][CAUSE]
+            others = [v for k, v in r["causes"].items() if k != CAUSE]
+            assert all(flex["delta_bic"] > o["delta_bic"] for o in others)
+            assert all(flex["validate_error"] < o["validate_error"] for o in others)
+        else:
+            assert r["named"] is None, r["reason"]
