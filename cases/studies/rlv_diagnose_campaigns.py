@@ -186,7 +186,7 @@ def plot_summary(path: Path, rows: list) -> None:
     import matplotlib.pyplot as plt
 
     causes = sorted({c for r in rows for c in r["causes"]})
-    fig, ax = plt.subplots(figsize=(1.6 + 1.5 * len(rows), 3.8))
+    fig, ax = plt.subplots(figsize=(1.6 + 1.5 * len(rows), 4.4))
     w = 0.8 / (len(causes) + 1)
     for j, r in enumerate(rows):
         vals = [r["baseline_validate_error"]] + [r["causes"].get(c, {}).get("validate_error") or 0.0
@@ -199,7 +199,7 @@ def plot_summary(path: Path, rows: list) -> None:
     ax.set_xticks(range(len(rows)), [r["campaign"] for r in rows])
     ax.set_ylabel("validate NRMSE [%]")
     ax.set_title("rlv_all_legs: validate error per cause (truth: rlv_truth + sensor chain)", fontsize=9)
-    ax.legend(fontsize=6, ncol=2)
+    ax.legend(fontsize=6, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.1))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
