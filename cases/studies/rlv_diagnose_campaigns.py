@@ -63,6 +63,7 @@ CAMPAIGNS = {
 SMOKE = ("flex_a", "null_a")
 CI = {"ci_flex": (True, 81, {}), "ci_null": (False, 82, {})}
 CI_RECORD_S = 0.2
+CI_WINDOW_S = 0.1
 CI_CAUSES = ("orifice_damping", CAUSE)
 
 
@@ -94,6 +95,9 @@ def make_campaign(name: str, out: Path) -> Path:
     rel = os.path.relpath(case_src, d.resolve())  # relative: the committed campaign relocates
     write_campaign(d, rel, runs, CHANNELS, sensors, doc, chain, rng,
                    description=f"synthetic rlv drop campaign {name} (seed {seed}); truth in truth.json")
+    if ci:  # CI time: compare the impact window only (both peaks, 5-35 ms); a stated analysis key
+        toml = d / "campaign.toml"
+        toml.write_text(toml.read_text() + f"\n[analysis]\nwindow_s = {CI_WINDOW_S}\n")
     return d
 
 

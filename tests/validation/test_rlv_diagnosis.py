@@ -5,8 +5,8 @@ another discretisation, modal damping scheme, mode count and modulus, unknown le
 offsets, another time step; null truth: the rigid lander with the same nuisances) through the
 sensor chain of :mod:`flexland.validation.sensors`. The fit model is the case's rigid lander;
 ``structural_flexibility`` on this system is the switch to the case's flexible model. The CI
-campaigns (cases/studies/rlv_diagnose_campaigns.py --ci, committed) have one calibrate and one
-validate run against the case with coarse part meshes; the full study (3 flexible-truth and 3
+campaign ci_flex (cases/studies/rlv_diagnose_campaigns.py --ci, committed) has one calibrate and
+one validate run against the case with coarse part meshes; the full study (3 flexible-truth and 3
 null campaigns of 3 runs, all applicable causes) is cases/studies/results/rlv_diagnosis/.
 """
 from __future__ import annotations
@@ -57,11 +57,12 @@ def _committed(name: str) -> Path:
 
 @pytest.fixture(scope="module")
 def ci_docs():
-    # both campaigns in one fixture: the CB reduction of the coarse parts is paid once; the
-    # null campaign against the flexible legs alone (the cause under test; CI time)
-    return {name: diagnose(_committed(name), None, workers=2, causes=causes, quiet=True,
-                           report=False)
-            for name, causes in (("ci_flex", CI_CAUSES), ("ci_null", [CAUSE]))}
+    # CI time (<= ~30 s): the flexible-truth campaign only; the rigid-truth CI campaign ci_null
+    # costs another ~20 s (two flexible evaluations) and is diagnosed by
+    # ``python cases/studies/rlv_diagnose_campaigns.py --ci``; the study's three nulls are
+    # checked from the committed summary below
+    return {"ci_flex": diagnose(_committed("ci_flex"), None, workers=2, causes=CI_CAUSES,
+                                quiet=True, report=False)}
 
 
 def test_flexible_truth_campaign_names_leg_flexibility(ci_docs):
@@ -75,14 +76,6 @@ def test_flexible_truth_campaign_names_leg_flexibility(ci_docs):
     assert rank[CAUSE]["validate_error"] < rank["orifice_damping"]["validate_error"]
     assert doc["extended"]["validate_error"] < doc["baseline"]["validate_error"]
     assert doc["pairs"] == []  # a model switch is not combined with another model's overrides
-
-
-def test_rigid_truth_campaign_names_nothing(ci_docs):
-    doc = ci_docs["ci_null"]
-    assert json.loads((RESULTS / "campaigns/ci_null/truth.json").read_text())["hidden"] is None
-    assert doc["cause"] is None, doc["decision"]["reason"]
-    rank = {e["cause"]: e for e in doc["ranking"]}
-    assert rank[CAUSE]["score"] < 0  # the flexible legs make a rigid-truth campaign worse
 
 
 def test_committed_study_names_leg_flexibility_only_where_the_truth_has_it():
