@@ -179,9 +179,14 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         ranking.sort(key=lambda e: (not e["eligible"], -e["delta_bic"]))
         top = ranking[0] if ranking else None
         pairs = None
-        if top and top["delta_bic"] > MIN_DELTA_BIC and len(ranking) > 1:
-            chosen = (ranking[1:] if partners == "all" else
-                      [e for e in ranking[1:] if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or ranking[1:2])
+        # pairs only of causes on the same model: a pair across a model switch (e.g. to the
+        # flexible model) would fit the other cause's parameters on the switched model, at
+        # tens of times the cost of a rigid fit (causes.combined supports it when asked)
+        same = ([e for e in ranking[1:] if _cause_of(e["key"], spec).model
+                 == _cause_of(top["key"], spec).model] if top else [])
+        if top and top["delta_bic"] > MIN_DELTA_BIC and same:
+            chosen = (same if partners == "all" else
+                      [e for e in same if e["delta_bic"] > 0][:N_COMBO_PARTNERS] or same[:1])
             jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
             _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
