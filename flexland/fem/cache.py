@@ -84,6 +84,30 @@ def default_cache_dir() -> Path:
     return Path(env) if env else Path.cwd() / ".flexland_cache"
 
 
+def cached_by_tag(name: str, tag: str, build) -> dict:
+    """``build()`` (a dict), cached in the cache folder under ``name`` and the hash of the
+    JSON ``tag``: a stored dict whose ``tag`` matches is returned; an unreadable or stale file
+    is rebuilt; the new one is written atomically (temporary file + rename)."""
+    import pickle
+
+    path = default_cache_dir() / f"{name}-prep-{hashlib.sha256(tag.encode()).hexdigest()[:16]}.pkl"
+    if path.is_file():
+        try:
+            with open(path, "rb") as fh:
+                data = pickle.load(fh)
+            if data.get("tag") == tag:
+                return data
+        except Exception:  # unreadable: rebuild below
+            pass
+    data = {**build(), "tag": tag}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
+    with open(tmp, "wb") as fh:
+        pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
+    os.replace(tmp, path)
+    return data
+
+
 def cache_key(part: Part, n_modes: int, n_free_free: int) -> str:
     payload = {"part": part.geometry_dict(), "name": part.name, "n_modes": n_modes,
                "n_free_free": n_free_free, "code_version": CODE_VERSION}

@@ -24,10 +24,7 @@ damping power q_dot^T D q_dot.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
-import os
-import pickle
 from pathlib import Path
 
 import numpy as np
@@ -37,7 +34,7 @@ from flexland.engine.exudyn.ffrf_invariants import skew_stack
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
-from flexland.fem.cache import build_reduced_body, cache_key, default_cache_dir
+from flexland.fem.cache import build_reduced_body, cache_key, cached_by_tag
 from flexland.fem.part import load_part
 from flexland.physics.modal_damping import damping_ratios, free_free_frequencies_hz
 
@@ -99,31 +96,23 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
                       "scale": float(lg.flexible_stiffness_scale), "zeta": float(lg.damping_ratio),
                       "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios),
                       "v": PREPARED_VERSION}, sort_keys=True)
-    path = default_cache_dir() / f"{part.name}-prep-{hashlib.sha256(tag.encode()).hexdigest()[:16]}.pkl"
-    if path.is_file():
-        try:
-            with open(path, "rb") as fh:
-                data = pickle.load(fh)
-            if data.get("tag") == tag:
-                return data
-        except Exception:  # unreadable: rebuild below
-            pass
+    return cached_by_tag(part.name, tag, lambda: _build_leg(case, key, length_m, part))
+
+
+def _build_leg(case, key: str, length_m: float, part) -> dict:
+    """One leg part's prepared FFRF data (cached by :func:`prepared_leg_body`)."""
+    lg = case.leg
     raw = truncated_body(reduced_leg_body(case, key, length_m), lg.n_modes,
                          lg.flexible_stiffness_scale)
     body = recentred_body(raw)  # frame origin on end_a: node markers there (ffrf, ~15 % faster)
     energy_operator = flexible_energy_operator(body)
     damping = part_damping(lg, energy_operator, body.stiffness_matrix, body.mode_basis)
-    data = {"tag": tag, "name": body.name, "gauge_row": axial_gauge_row(raw, part, lg.flexible_stiffness_scale),
+    data = {"name": body.name, "gauge_row": axial_gauge_row(raw, part, lg.flexible_stiffness_scale),
             "prepared": prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
                                               interface_names=["end_a", "end_b"]),
             "energy_operator": energy_operator, "damping": damping,
             "end_a_m": body.interface("end_a").reference_point_m,
             "end_b_m": body.interface("end_b").reference_point_m}
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".tmp{os.getpid()}")
-    with open(tmp, "wb") as fh:
-        pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
-    os.replace(tmp, path)
     return data
 
 

@@ -18,10 +18,7 @@ through the patch's rigid-motion rows (meshed).
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
-import os
-import pickle
 from pathlib import Path
 
 import exudyn.itemInterface as eii
@@ -32,7 +29,7 @@ from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import fit_interface_rigid_motion
 from flexland.engine.exudyn.lander_parts import Part, add_rigid_part, disc_inertia, frame_from_axis
 from flexland.errors import UserInputError
-from flexland.fem.cache import default_cache_dir
+from flexland.fem.cache import cached_by_tag
 from flexland.fem.footpad import build_footpad_body, footpad_cache_key, load_footpad
 from flexland.systems.rlv_footpad import sole_compliance
 
@@ -85,8 +82,6 @@ def footpad_part(case):
 
 def prepared_pad_body(case) -> dict:
     """FFRF data of the meshed pad (cached on disk like the legs' prepared bodies)."""
-    from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, part_damping
-
     lg, fp = case.leg, case.footpad
     if lg.damping_scheme == "per_mode":
         raise UserInputError("key 'leg.damping_scheme' = 'per_mode': expected 'constant' or "
@@ -95,31 +90,24 @@ def prepared_pad_body(case) -> dict:
     pad = footpad_part(case)
     tag = json.dumps({"cb": footpad_cache_key(pad, fp.n_modes), "scheme": lg.damping_scheme,
                       "zeta": float(lg.damping_ratio), "v": PREPARED_VERSION}, sort_keys=True)
-    path = default_cache_dir() / f"{pad.name}-prep-{hashlib.sha256(tag.encode()).hexdigest()[:16]}.pkl"
-    if path.is_file():
-        try:
-            with open(path, "rb") as fh:
-                data = pickle.load(fh)
-            if data.get("tag") == tag:
-                return data
-        except Exception:  # unreadable: rebuild
-            pass
-    body = recentred_body(build_footpad_body(pad, fp.n_modes))
+    return cached_by_tag(pad.name, tag, lambda: _build_pad(pad, fp.n_modes, lg))
+
+
+def _build_pad(pad, n_modes: int, lg) -> dict:
+    """The reduced pad's prepared FFRF data (cached by :func:`prepared_pad_body`)."""
+    from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, part_damping
+
+    body = recentred_body(build_footpad_body(pad, n_modes))
     energy_operator = flexible_energy_operator(body)
     damping = part_damping(lg, energy_operator, body.stiffness_matrix, body.mode_basis)
     sole = body.interface("sole")
     fit = fit_interface_rigid_motion(body.nodes_m, body.mode_basis, sole.node_indices, "sole")
-    data = {"tag": tag, "name": body.name, "energy_operator": energy_operator, "damping": damping,
+    data = {"name": body.name, "energy_operator": energy_operator, "damping": damping,
             "prepared": prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
                                               interface_names=["joint", "sole"]),
             "joint_m": body.interface("joint").reference_point_m,
             "sole_m": sole.reference_point_m, "sole_rows": fit.translation,
             "mass_kg": body.mass_kg}
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".tmp{os.getpid()}")
-    with open(tmp, "wb") as fh:
-        pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL)
-    os.replace(tmp, path)
     return data
 
 
