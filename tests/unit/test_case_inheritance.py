@@ -242,8 +242,10 @@ def test_short_cases_equal_the_long_ones():
     (written by ``resolved_case_toml`` from the files at commit f29b6c1), loaded here with the
     source directory of the new files (their relative part paths resolve from ``cases/``)."""
     # deliberate changes since (issue 14): provenance labels, the Adams default modal damping,
-    # and conditions 2-3 realised by a leg step instead of a 3 deg tilt
-    issue14 = {"leg.damping_scheme": "adams_default"}
+    # conditions 2-3 realised by a leg step instead of a 3 deg tilt, and the footpad part the
+    # meshed-pad option reads (the cases keep footpad.model = "rigid")
+    issue14 = {"leg.damping_scheme": "adams_default",
+               "footpad.part": "../fem_meshes/rlv_footpad.toml"}
     for name in SHORT_CASES:
         new = load_case(REPO / "cases" / f"{name}.toml")
         changes = dict(issue14)
