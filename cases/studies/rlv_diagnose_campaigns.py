@@ -31,7 +31,6 @@ them in seconds).
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import shutil
@@ -42,6 +41,7 @@ import numpy as np
 
 from flexland.api import diagnose, get_system
 from flexland.engine.exudyn.rlv_truth import draw_truth, simulate_truth
+from flexland.validation.campaign_study import chosen_names, confusion_counts, run_study, study_parser
 from flexland.validation.sensors import SensorChain, draw_sensors, write_campaign
 
 HERE = Path(__file__).resolve().parent
@@ -102,49 +102,24 @@ def make_campaign(name: str, out: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--smoke", action="store_true", help=f"only {', '.join(SMOKE)}")
-    ap.add_argument("--only", nargs="*", help="campaign names")
-    ap.add_argument("--reuse", action="store_true", help="diagnose existing campaign folders")
-    ap.add_argument("--make-only", action="store_true", help="write the campaigns, no diagnosis")
-    ap.add_argument("--collect", action="store_true", help="only gather the rows of the diagnoses "
-                    "already written under OUT/diagnosis (campaigns diagnosed in separate calls)")
-    ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
-                    f"diagnosed with {', '.join(CI_CAUSES)}")
+    ap = study_parser(__doc__, SMOKE, tuple(CI), f", diagnosed with {', '.join(CI_CAUSES)}")
     args = ap.parse_args(argv)
+    names = chosen_names(ap, args, CAMPAIGNS, CI, SMOKE)
     out = Path(args.out)
     table = CI if args.ci else CAMPAIGNS
-    names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
     fname = ("rlv_diagnosis_ci.json" if args.ci else "rlv_diagnosis_smoke.json" if args.smoke
              else "rlv_diagnosis.json")
-    (out / "diagnosis").mkdir(parents=True, exist_ok=True)
-    rows = []
-    for name in names:
-        t0 = time.perf_counter()
-        d = out / "campaigns" / name
-        if args.collect:  # rows from the diagnoses already written (no computation)
-            doc = json.loads((out / "diagnosis" / name / "diagnosis.json").read_text())
-            truth = json.loads((d / "truth.json").read_text())
-            rows.append(row(name, doc, table[name][0], truth, None))
-            continue
-        if not (args.reuse and (d / "campaign.toml").is_file()):
-            d = make_campaign(name, out)
-        t_synth = time.perf_counter() - t0
-        if args.make_only:
-            continue
-        dd = out / "diagnosis" / name
-        if dd.exists():
-            shutil.rmtree(dd)
-        doc = diagnose(d, dd, workers=args.workers, iso=False,
-                       causes=list(CI_CAUSES) if args.ci else None)
-        truth = json.loads((d / "truth.json").read_text())
-        rows.append(row(name, doc, table[name][0], truth, t_synth))
-        print(json.dumps(rows[-1]), flush=True)
-        write_summary(out / fname, rows)  # after every campaign: a partial study keeps its rows
-    if rows:
-        print(json.dumps(write_summary(out / fname, rows)))
+
+    def diagnose_campaign(name, d, dd):
+        return diagnose(d, dd, workers=args.workers, iso=False,
+                        causes=list(CI_CAUSES) if args.ci else None)
+
+    def make_row(name, doc, d, t_synth):
+        return row(name, doc, table[name][0], json.loads((d / "truth.json").read_text()), t_synth)
+
+    run_study(names, out, make_campaign=make_campaign, diagnose_campaign=diagnose_campaign,
+              row=make_row, write_summary=lambda rows: write_summary(out / fname, rows),
+              reuse=args.reuse, collect=args.collect, make_only=args.make_only)
     return 0
 
 
@@ -167,13 +142,8 @@ def row(name: str, doc: dict, flexible: bool, truth: dict, t_synth) -> dict:
 
 
 def write_summary(path: Path, rows: list) -> dict:
-    effect = [r for r in rows if r["hidden"]]
-    null = [r for r in rows if not r["hidden"]]
-    gains = [r["gain"] for r in effect if r["named"] == r["hidden"]]
-    summary = {"correct": sum(r["named"] == r["hidden"] for r in effect), "n_effect": len(effect),
-               "wrong_cause": sum(r["named"] not in (None, r["hidden"]) for r in effect),
-               "missed": sum(r["named"] is None for r in effect),
-               "false_alarms": sum(r["named"] is not None for r in null), "n_null": len(null),
+    gains = [r["gain"] for r in rows if r["hidden"] and r["named"] == r["hidden"]]
+    summary = {**confusion_counts(rows),
                "median_gain_named": float(np.median(gains)) if gains else None,
                "truth_model": "flexland.engine.exudyn.rlv_truth (flexible: 0.8x mesh, 12-16 modes, "
                               "constant damping, modulus x0.90-0.98; null: rigid; both: leg-height "

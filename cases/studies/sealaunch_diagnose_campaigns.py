@@ -19,13 +19,12 @@ record start at the vessel's start (the validation aligns at record start, ``Sys
 """
 from __future__ import annotations
 
-import argparse
 import json
 import shutil
-import time
 from pathlib import Path
 
 from flexland.api import diagnose, synth_campaign
+from flexland.validation.campaign_study import chosen_names, confusion_counts, run_study, study_parser
 from flexland.validation.synth import SensorModel
 
 CASE = "sealaunch_mode3"
@@ -80,55 +79,36 @@ RAMP_KEY = "vessel.ramp_time_s"
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--smoke", action="store_true", help=f"only {', '.join(SMOKE)}")
-    ap.add_argument("--only", nargs="*", help="campaign names")
-    ap.add_argument("--reuse", action="store_true", help="diagnose existing campaign folders")
-    ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}")
+    ap = study_parser(__doc__, SMOKE, tuple(CI))
     args = ap.parse_args(argv)
+    names = chosen_names(ap, args, CAMPAIGNS, CI, SMOKE)
     out = Path(args.out)
-    names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
     fname = ("sealaunch_diagnosis_ci.json" if args.ci else "sealaunch_diagnosis_smoke.json" if args.smoke
              else "sealaunch_diagnosis.json")
-    (out / "diagnosis").mkdir(parents=True, exist_ok=True)
-    rows = []
-    for name in names:
-        t0 = time.perf_counter()
-        d = out / "campaigns" / name
-        if not (args.reuse and (d / "campaign.toml").is_file()):
-            d = make_campaign(name, out)
-        t_synth = time.perf_counter() - t0
-        dd = out / "diagnosis" / name
-        if dd.exists():
-            shutil.rmtree(dd)
-        doc = diagnose(d, dd, workers=args.workers, iso=False)
-        rank = {e["cause"]: e for e in doc["ranking"]}
-        fc = rank.get(CAUSE, {})
-        hidden = (CI if args.ci else CAMPAIGNS)[name][0]
-        rows.append({"campaign": name, "hidden": CAUSE if hidden else None, "truth": hidden,
-                     "named": doc["cause"], "gain": doc["gain"], "reason": doc["decision"]["reason"],
-                     "baseline_validate_error": doc["baseline"]["validate_error"],
-                     "extended_validate_error": doc["extended"]["validate_error"],
-                     CAUSE: {"params": fc.get("params"), "score": fc.get("score"),
-                             "delta_bic": fc.get("delta_bic")},
-                     "artefact_score": doc["artefacts"][0]["score"] if doc["artefacts"] else None,
-                     "clock_offsets_s": doc["nuisance"]["offsets_s"],
-                     "synth_s": round(t_synth, 1), "diagnose_s": round(doc["wall_time_s"], 1)})
-        print(json.dumps(rows[-1]), flush=True)
-        write_summary(out / fname, rows, CI_RECORD_S if args.ci else RECORD_S)  # after every campaign: a partial study keeps its rows
-    print(json.dumps(write_summary(out / fname, rows, CI_RECORD_S if args.ci else RECORD_S)))
+    record_s = CI_RECORD_S if args.ci else RECORD_S
+    run_study(names, out, make_campaign=make_campaign,
+              diagnose_campaign=lambda name, d, dd: diagnose(d, dd, workers=args.workers, iso=False),
+              row=lambda name, doc, d, t: row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], t),
+              write_summary=lambda rows: write_summary(out / fname, rows, record_s),
+              reuse=args.reuse, collect=args.collect, make_only=args.make_only)
     return 0
 
 
+def row(name: str, doc: dict, hidden, t_synth) -> dict:
+    fc = {e["cause"]: e for e in doc["ranking"]}.get(CAUSE, {})
+    return {"campaign": name, "hidden": CAUSE if hidden else None, "truth": hidden,
+            "named": doc["cause"], "gain": doc["gain"], "reason": doc["decision"]["reason"],
+            "baseline_validate_error": doc["baseline"]["validate_error"],
+            "extended_validate_error": doc["extended"]["validate_error"],
+            CAUSE: {"params": fc.get("params"), "score": fc.get("score"), "delta_bic": fc.get("delta_bic")},
+            "artefact_score": doc["artefacts"][0]["score"] if doc["artefacts"] else None,
+            "clock_offsets_s": doc["nuisance"]["offsets_s"],
+            "synth_s": None if t_synth is None else round(t_synth, 1),
+            "diagnose_s": round(doc["wall_time_s"], 1)}
+
+
 def write_summary(path: Path, rows: list, record_s: float) -> dict:
-    effect = [r for r in rows if r["hidden"]]
-    null = [r for r in rows if not r["hidden"]]
-    summary = {"correct": sum(r["named"] == r["hidden"] for r in effect), "n_effect": len(effect),
-               "wrong_cause": sum(r["named"] not in (None, r["hidden"]) for r in effect),
-               "missed": sum(r["named"] is None for r in effect),
-               "false_alarms": sum(r["named"] is not None for r in null), "n_null": len(null),
+    summary = {**confusion_counts(rows),
                "truth_model": f"scipy {TRUTH}", "fit_model": "exudyn rigid", "case": CASE,
                "record_s": record_s}
     path.write_text(json.dumps({"summary": summary, "campaigns": rows}, indent=2) + "\n")

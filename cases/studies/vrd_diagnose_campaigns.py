@@ -23,15 +23,14 @@ and ``vrd_diagnosis.json`` + ``vrd_diagnosis.md`` (confusion table, one row per 
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import shutil
-import time
 from pathlib import Path
 
 from flexland.api import diagnose, get_system, synth_campaign
 from flexland.validation import fit
+from flexland.validation.campaign_study import chosen_names, confusion_counts, run_study, study_parser
 from flexland.validation.synth import SensorModel
 
 CASE = "vrd_flat"
@@ -111,22 +110,14 @@ def make_campaign(name: str, out: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--smoke", action="store_true", help=f"only {', '.join(SMOKE)}")
-    ap.add_argument("--only", nargs="*", help="campaign names")
-    ap.add_argument("--reuse", action="store_true", help="diagnose existing campaign folders")
-    ap.add_argument("--collect", action="store_true", help="only gather the rows of the diagnoses "
-                    "already written under OUT/diagnosis (e.g. after an interrupted study)")
-    ap.add_argument("--ci", action="store_true", help=f"the CI campaigns {', '.join(CI)}, "
-                    f"diagnosed with {CAUSE} alone")
+    ap = study_parser(__doc__, SMOKE, tuple(CI), f", diagnosed with {CAUSE} alone")
     ap.add_argument("--max-nfev", type=int, default=STUDY_MAX_NFEV)
     ap.add_argument("--report", action="store_true", help="also write report.md + figures per diagnosis")
     ap.add_argument("--observability", action="store_true", help="only write OUT/observability.json")
     ap.add_argument("--causes", nargs="*", help="restrict the diagnosis to these cause ids (default: all "
                     "the system declares)")
     args = ap.parse_args(argv)
+    names = chosen_names(ap, args, CAMPAIGNS, CI, SMOKE)
     if args.observability:
         print(json.dumps(observability(Path(args.out)), indent=1))
         return 0
@@ -134,29 +125,16 @@ def main(argv=None) -> int:
     fit.settings_for = lambda camp: dataclasses.replace(full(camp), max_nfev=args.max_nfev,
                                                                   n_starts=STUDY_STARTS)
     out = Path(args.out)
-    names = list(args.only or (CI if args.ci else SMOKE if args.smoke else CAMPAIGNS))
     fname = "vrd_diagnosis_ci.json" if args.ci else "vrd_diagnosis_smoke.json" if args.smoke else "vrd_diagnosis.json"
-    rows = []
-    (out / "diagnosis").mkdir(parents=True, exist_ok=True)
-    for name in names:
-        t0 = time.perf_counter()
-        d = out / "campaigns" / name
-        dd = out / "diagnosis" / name
-        if args.collect:  # rows from the diagnoses already written (no computation)
-            doc = json.loads((dd / "diagnosis.json").read_text())
-            rows.append(row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], None))
-            continue
-        if not (args.reuse and (d / "campaign.toml").is_file()):
-            d = make_campaign(name, out)
-        t_synth = time.perf_counter() - t0
-        if dd.exists():
-            shutil.rmtree(dd)
-        doc = diagnose(d, dd, workers=args.workers, iso=False, causes=[CAUSE] if args.ci else args.causes,
-                       report=args.report)
-        rows.append(row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], t_synth))
-        print(json.dumps(rows[-1]), flush=True)
-        write_summary(out / fname, rows)  # after every campaign: a partial study keeps its rows
-    print(json.dumps(write_summary(out / fname, rows)))
+
+    def diagnose_campaign(name, d, dd):
+        return diagnose(d, dd, workers=args.workers, iso=False,
+                        causes=[CAUSE] if args.ci else args.causes, report=args.report)
+
+    run_study(names, out, make_campaign=make_campaign, diagnose_campaign=diagnose_campaign,
+              row=lambda name, doc, d, t: row(name, doc, (CI if args.ci else CAMPAIGNS)[name][0], t),
+              write_summary=lambda rows: write_summary(out / fname, rows),
+              reuse=args.reuse, collect=args.collect, make_only=args.make_only)
     return 0
 
 
@@ -217,12 +195,7 @@ def row(name: str, doc: dict, hidden, t_synth) -> dict:
 
 
 def write_summary(path: Path, rows: list) -> dict:
-    effect = [r for r in rows if r["hidden"]]
-    null = [r for r in rows if not r["hidden"]]
-    summary = {"correct": sum(r["named"] == r["hidden"] for r in effect), "n_effect": len(effect),
-               "wrong_cause": sum(r["named"] not in (None, r["hidden"]) for r in effect),
-               "missed": sum(r["named"] is None for r in effect),
-               "false_alarms": sum(r["named"] is not None for r in null), "n_null": len(null),
+    summary = {**confusion_counts(rows),
                "truth_model": f"scipy {TRUTH}", "fit_model": "exudyn rigid", "case": CASE,
                "sensors": {k: list(v) if isinstance(v, tuple) else v for k, v in SENSORS.items()},
                "known_gain": list(KNOWN_GAIN), "fit_step_s": FIT_STEP_S, "n_runs": N_RUNS,
