@@ -69,13 +69,26 @@ def ratchet_law(rest_rotation_rad: float, params: soil_law.RatchetParams):
     return law
 
 
+def _rotated_marker(mbs, marker, rot):
+    """A copy of ``marker`` whose frame is turned by ``rot`` (marker frame -> joint frame): the
+    connector's joint frame as the marker's ``localHT`` (exudyn's ``rotationMarker0/1`` are
+    deprecated since 1.12.244)."""
+    d = dict(mbs.GetMarker(marker))
+    d.pop("name", None)
+    ht = np.asarray(d.get("localHT", np.eye(4)), dtype=float).copy()
+    ht[:3, :3] = ht[:3, :3] @ np.asarray(rot, dtype=float)
+    d["localHT"] = ht.tolist()
+    d["Vshow"] = False
+    return mbs.AddMarker(d)
+
+
 def add_torsional(mbs, markers, rot0, rot1, law, path: str, keep: list, offset: float = 0.0):
     """Torsional connector about the z axis of the joint frame (``rot0``/``rot1``: joint frame in
     the two markers' frames); returns the object number."""
     uf = _torsional_uf(mbs, law, path, keep)
+    frames = [_rotated_marker(mbs, m, r) for m, r in zip(markers, (rot0, rot1))]
     return mbs.AddObject(eii.ObjectConnectorTorsionalSpringDamper(
-        markerNumbers=list(markers), rotationMarker0=np.asarray(rot0).tolist(),
-        rotationMarker1=np.asarray(rot1).tolist(), offset=float(offset),
+        markerNumbers=frames, offset=float(offset),
         springTorqueUserFunction=uf, visualization=eii.VObjectConnectorTorsionalSpringDamper(show=False)))
 
 
