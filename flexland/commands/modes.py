@@ -10,7 +10,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser("modes", help="mesh a part, compute its modes, write modes.json/.vtu",
                               description="Mesh a part file, build its Craig-Bampton body "
                               "(cached) and write DIR/modes.json and DIR/modes.vtu.")
-    p.add_argument("part", help="part file, e.g. fem_meshes/tube_slender.toml")
+    p.add_argument("part", help="part file, e.g. fem_meshes/tube_slender.toml or a footpad part (fem_meshes/rlv_footpad.toml)")
     p.add_argument("--modes", type=int, default=8, help="number of modes (default 8)")
     p.add_argument("--mesh-size-m", type=float, default=None, help="override mesh_size_m")
     p.add_argument("--out", required=True, help="output directory")
@@ -44,9 +44,9 @@ def check_inputs(args):
 
     from flexland.errors import UserInputError
     from flexland.fem.cache import MAX_MODES
-    from flexland.fem.part import load_part
+    from flexland.fem.modes import load_any_part
 
-    part = load_part(args.part)
+    part = load_any_part(args.part)
     if args.mesh_size_m is not None:
         if not (math.isfinite(args.mesh_size_m) and args.mesh_size_m > 0):
             raise UserInputError(f"--mesh-size-m {args.mesh_size_m}: expected a length > 0 in "

@@ -96,6 +96,19 @@ class FootpadPart:
                            "density_kg_m3": self.material.density_kg_m3})
         return d
 
+    def with_mesh_size(self, mesh_size_m: float, what: str = "mesh_size_m") -> FootpadPart:
+        """The same pad with another element size, under the file's own rules."""
+        label = Path(self.source).name or "<footpad>"
+        if isinstance(mesh_size_m, bool) or not isinstance(mesh_size_m, (int, float)):
+            raise UserInputError(f"{label}: {what} = {mesh_size_m!r}: expected a length in metres")
+        part_mod._check_positive(label, what, mesh_size_m)
+        try:
+            return check_footpad(replace(self, mesh_size_m=float(mesh_size_m)), label)
+        except UserInputError as exc:
+            if what == "mesh_size_m":
+                raise
+            raise UserInputError(f"{what} {mesh_size_m!r}: {exc}") from None
+
     def with_geometry(self, **kw) -> FootpadPart:
         """The same pad with some dimensions replaced (checked like the file)."""
         return check_footpad(replace(self, **{k: float(v) for k, v in kw.items()}))

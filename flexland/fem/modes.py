@@ -11,6 +11,27 @@ from flexland.fem.cache import build_reduced_body
 from flexland.fem.craig_bampton import free_free_eigen
 from flexland.fem.mesh import TetMesh, write_vtu
 from flexland.fem.part import load_part
+from flexland.schema import read_toml
+
+
+def load_any_part(path: str | Path):
+    """A part file of any kind ``flexland modes`` reads: a beam/tube :class:`Part` or a meshed
+    footpad (``shape = "footpad"``)."""
+    p = Path(path)
+    if p.is_file() and p.suffix == ".toml" and read_toml(p).get("shape") == "footpad":
+        from flexland.fem.footpad import load_footpad
+        return load_footpad(p)
+    return load_part(p)
+
+
+def _reduced_body(part, n_modes: int, mesh_size_m, cache_dir):
+    from flexland.fem.footpad import FootpadPart, build_footpad_body
+
+    if isinstance(part, FootpadPart):
+        if mesh_size_m is not None:
+            part = part.with_mesh_size(mesh_size_m, "--mesh-size-m")
+        return build_footpad_body(part, n_modes, cache_dir=cache_dir)
+    return build_reduced_body(part, n_modes, mesh_size_m=mesh_size_m, cache_dir=cache_dir)
 
 
 def write_modes(part_path: str | Path, n_modes: int, out_dir: str | Path,
@@ -25,9 +46,9 @@ def write_modes(part_path: str | Path, n_modes: int, out_dir: str | Path,
         raise UserInputError(f"--modes {n_modes}: expected an integer >= 1")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    part = load_part(part_path)
+    part = load_any_part(part_path)
     t0 = time.perf_counter()
-    body = build_reduced_body(part, int(n_modes), mesh_size_m=mesh_size_m, cache_dir=cache_dir)
+    body = _reduced_body(part, int(n_modes), mesh_size_m, cache_dir)
     t_body = time.perf_counter() - t0
     t1 = time.perf_counter()
     ff_hz, ff_vecs = body.free_free_frequencies_hz, body.free_free_mode_shapes
@@ -39,7 +60,8 @@ def write_modes(part_path: str | Path, n_modes: int, out_dir: str | Path,
     write_vtu(out / "modes.vtu", mesh, point_data)
     summary = {
         "part": body.name, "source": str(part_path),
-        "free_free_frequencies_hz": [float(f) for f in body.free_free_frequencies_hz],
+        "free_free_frequencies_hz": [float(f) for f in (body.free_free_frequencies_hz
+                                                        if body.free_free_frequencies_hz.size else ff_hz)],
         "fixed_interface_frequencies_hz": [float(f) for f in body.fixed_interface_frequencies_hz],
         "reduced_free_free_frequencies_hz": body.meta.get("reduced_free_free_frequencies_hz", [])[: int(n_modes)],
         "mass_kg": body.mass_kg, "volume_m3": body.volume_m3,

@@ -48,3 +48,28 @@ def test_cli_modes_and_bad_input(tmp_path, capsys):
     rc = cli_main(["modes", str(bad), "--out", str(tmp_path / "o2")])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "wall_thickness_m' = 0.05" in err[0]
+
+
+def test_modes_reads_the_meshed_footpad_part(tmp_path, capsys):
+    """``flexland modes`` on the footpad part (shape = "footpad"), coarse: the FE mass is the
+    part's analytic mass (faceted revolution surfaces: within 1 %), and the axisymmetric pad's
+    first free-free modes come as a degenerate pair (within 1 %); a mesh size the pad's rules
+    refuse names --mesh-size-m, exit 2, nothing written."""
+    from pathlib import Path
+
+    from flexland.fem.footpad import load_footpad
+
+    part = Path(__file__).resolve().parents[2] / "fem_meshes" / "rlv_footpad.toml"
+    out = tmp_path / "pad"
+    assert cli_main(["modes", str(part), "--mesh-size-m", "0.05", "--modes", "2", "--out", str(out),
+                     "--cache-dir", str(tmp_path / "cache")]) == 0
+    data = json.loads((out / "modes.json").read_text())
+    assert data["interfaces"] == ["joint", "sole"]
+    assert abs(data["mass_kg"] / load_footpad(part).mass_kg - 1) < 0.01
+    f1, f2 = data["free_free_frequencies_hz"][:2]
+    assert f1 > 100.0 and abs(f2 / f1 - 1) < 0.01
+    capsys.readouterr()
+    assert cli_main(["modes", str(part), "--mesh-size-m", "0.2", "--out", str(tmp_path / "bad")]) == 2
+    err = capsys.readouterr().err
+    assert "--mesh-size-m" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "bad").exists()
