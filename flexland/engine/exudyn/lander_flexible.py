@@ -174,6 +174,12 @@ class FlexibleLegFactory:
 
     case: object
     footpad: object = None  # pad factory (lander_footpad.MeshedFootpadFactory); None: rigid pad
+    # issue 16 (perf4) experiment, off: True puts the aux beam's floating frame on the footpad
+    # end F (node markers for the fixed pad joint, a superelement *position* marker for the
+    # spherical joint at B): -30 % CPU, 2.5x fewer Jacobians, but the peaks move by 7-10 %
+    # (undamped too), so the frame placement is not a neutral numerical choice here; see
+    # benchmarks/results/2026-12-15-perf4/README.md. Class attribute: benchmarks switch it.
+    aux_frame_at_pad = False
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -181,7 +187,8 @@ class FlexibleLegFactory:
             self._prepared[key] = prepared_leg_body(self.case, key, length_m)
         return self._prepared[key]
 
-    def _flexible(self, mbs, key, name, point_a, point_b, hint, velocity, gravity, names):
+    def _flexible(self, mbs, key, name, point_a, point_b, hint, velocity, gravity, names,
+                  position_only_b: bool = False):
         leg_len = float(np.linalg.norm(point_b - point_a))
         data = self._prepared_body(key, leg_len)
         prep, p_a, p_b = data["prepared"], data["end_a_m"], data["end_b_m"]
@@ -193,7 +200,8 @@ class FlexibleLegFactory:
         origin = np.asarray(point_a) - rot @ p_a
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name)
-        markers = {names[0]: h.marker("end_a"), names[1]: h.marker("end_b")}
+        markers = {names[0]: h.marker("end_a"),
+                   names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
                     extra={"handle": h, "energy_operator": data["energy_operator"],
@@ -207,8 +215,11 @@ class FlexibleLegFactory:
             "strut": self._flexible(mbs, "strut_part", f"strut_{n}", lay["A"], lay["C"],
                                     lay["e_r"], velocity, gravity, ("hinge", "buffer")),
             "piston": rigid_piston(mbs, case, lay, velocity, gravity, i),
-            "aux_beam": self._flexible(mbs, "aux_beam_part", f"aux_beam_{n}", lay["B"], lay["F"],
-                                       lay["e_z"], velocity, gravity, ("rocket", "pad")),
+            "aux_beam": (self._flexible(mbs, "aux_beam_part", f"aux_beam_{n}", lay["F"], lay["B"],
+                                        lay["e_z"], velocity, gravity, ("pad", "rocket"), True)
+                         if self.aux_frame_at_pad else
+                         self._flexible(mbs, "aux_beam_part", f"aux_beam_{n}", lay["B"], lay["F"],
+                                        lay["e_z"], velocity, gravity, ("rocket", "pad"))),
             "footpad": (self.footpad or rigid_footpad)(mbs, case, lay, velocity, gravity, i),
         }
 

@@ -105,8 +105,11 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
                                 position=[], axis=list(lay["e_t"]), show=False)
         mbs.CreateGenericJoint(itemNumbers=[mk["footpad"]["aux"], mk["aux_beam"]["pad"]],
                                position=[], constrainedAxes=[1] * 6, show=False)
-        mbs.CreateSphericalJoint(itemNumbers=[rocket.markers[f"B{i + 1}"], mk["aux_beam"]["rocket"]],
-                                 position=[], show=False)
+        # ObjectJointSpherical directly (what CreateSphericalJoint adds for two markers): a
+        # position marker at B (FlexibleLegFactory.aux_frame_at_pad) is refused by the helper
+        mbs.AddObject(eii.ObjectJointSpherical(
+            markerNumbers=[rocket.markers[f"B{i + 1}"], mk["aux_beam"]["rocket"]],
+            constrainedAxes=[1, 1, 1], visualization=eii.VObjectJointSpherical(show=False)))
         buf = add_buffer(mbs, mk["strut"]["buffer"], mk["piston"]["pad"],
                          lay["extended_length_m"], bp, path, keep)
         contact_marker, pad_spring = mk["footpad"]["sole"], None
