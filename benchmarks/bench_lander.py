@@ -50,8 +50,11 @@ def reference_figures(flex_metrics: dict, t_end: float) -> list[dict]:
     """Peaks of this run vs the stored reference path (the code before the issue-16 speed work)."""
     import json
 
-    ref = json.loads(REFERENCE.read_text()).get(REF_KEY, {})
-    if t_end != 0.5 or ref.get("model_fingerprint") != model_fingerprint():
+    # the stored entry whose fingerprint matches the current case and part files (entries are
+    # added, never overwritten, when the model changes)
+    refs = [v for k, v in json.loads(REFERENCE.read_text()).items() if k.startswith(REF_KEY)]
+    ref = next((v for v in refs if v.get("model_fingerprint") == model_fingerprint()), {})
+    if t_end != 0.5 or not ref:
         why = "smoke run" if t_end != 0.5 else "the case or part files changed since the reference path was stored"
         return [fig("lander_flexible_peak_change_vs_reference_path", None, "-", f"skipped: {why}",
                     "<= 0.01", "accuracy")]

@@ -76,6 +76,8 @@ def main():
     if "_aux_frame_at_pad" in extra:  # default: the class's (False)
         lander_flexible.FlexibleLegFactory.aux_frame_at_pad = bool(extra.pop("_aux_frame_at_pad"))
     aux_at_pad = lander_flexible.FlexibleLegFactory.aux_frame_at_pad
+    if "_position_markers_for_forces" in extra:
+        lander_flexible.FlexibleLegFactory.position_markers_for_forces = bool(extra.pop("_position_markers_for_forces"))
     case = load_case(case_path, overrides)
     built = rlv_lander.build_model(case, model)
     mbs = built.mbs
@@ -107,7 +109,8 @@ def main():
     peaks = {k: float(np.max(np.abs(np.asarray(v)))) for k, v in ch.items()
              if k.startswith(("accel", "strut_force", "stroke_", "ground_force")) and not k.startswith("stroke_rate")}
     out = {"variant": variant, "model": model, "case": os.path.basename(case_path), "t_end": t_end,
-           "settings": {**extra, "_set": overrides, "_aux_frame_at_pad": aux_at_pad}, "exudyn_fast": bool(getattr(sys, "exudynFast", False)),
+           "settings": {**extra, "_set": overrides, "_aux_frame_at_pad": aux_at_pad,
+                        "_position_markers_for_forces": lander_flexible.FlexibleLegFactory.position_markers_for_forces}, "exudyn_fast": bool(getattr(sys, "exudynFast", False)),
            "cpu_s": cpu, "solver_timers_s": prof["timers_s"], "steps": prof.get("steps"),
            "newton_iterations": prof.get("newton_iterations"), "jacobian_updates": prof.get("jacobian_updates"),
            "residual_us": costs["mass_matrix_us"] + costs["ode2_rhs_us"], "jacobian_ode2_us": costs["jacobian_ode2_us"],

@@ -180,6 +180,10 @@ class FlexibleLegFactory:
     # (undamped too), so the frame placement is not a neutral numerical choice here; see
     # benchmarks/results/2026-12-15-perf4/README.md. Class attribute: benchmarks switch it.
     aux_frame_at_pad = False
+    # issue 16 (perf4): force connectors (the buffer spring-damper) on the superelement
+    # *position* marker of end_b ('<name>_position'): the same point, weights and force as the
+    # rigid marker, without its rotation and rotation Jacobian. Class attribute (A/B runs)
+    position_markers_for_forces = True
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -202,6 +206,8 @@ class FlexibleLegFactory:
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name)
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
+        if self.position_markers_for_forces:  # same point and weights, no marker rotation
+            markers[names[1] + "_position"] = h.position_marker("end_b")
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
                     extra={"handle": h, "energy_operator": data["energy_operator"],

@@ -110,7 +110,8 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
         mbs.AddObject(eii.ObjectJointSpherical(
             markerNumbers=[rocket.markers[f"B{i + 1}"], mk["aux_beam"]["rocket"]],
             constrainedAxes=[1, 1, 1], visualization=eii.VObjectJointSpherical(show=False)))
-        buf = add_buffer(mbs, mk["strut"]["buffer"], mk["piston"]["pad"],
+        # the spring-damper reads positions only: a flexible strut offers a position marker
+        buf = add_buffer(mbs, mk["strut"].get("buffer_position", mk["strut"]["buffer"]), mk["piston"]["pad"],
                          lay["extended_length_m"], bp, path, keep)
         contact_marker, pad_spring = mk["footpad"]["sole"], None
         sole_point = parts["footpad"].extra.get("sole_point_m", lay["sole"])  # meshed: patch centroid
