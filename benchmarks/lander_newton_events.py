@@ -76,6 +76,8 @@ def main():
     if "_aux_frame_at_pad" in extra:  # default: the class's (False)
         lander_flexible.FlexibleLegFactory.aux_frame_at_pad = bool(extra.pop("_aux_frame_at_pad"))
     aux_at_pad = lander_flexible.FlexibleLegFactory.aux_frame_at_pad
+    if "_rotation_parameters" in extra:
+        lander_flexible.FlexibleLegFactory.rotation_parameters = extra.pop("_rotation_parameters")
     if "_position_markers_for_forces" in extra:
         lander_flexible.FlexibleLegFactory.position_markers_for_forces = bool(extra.pop("_position_markers_for_forces"))
     case = load_case(case_path, overrides)

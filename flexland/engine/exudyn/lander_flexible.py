@@ -184,6 +184,7 @@ class FlexibleLegFactory:
     # *position* marker of end_b ('<name>_position'): the same point, weights and force as the
     # rigid marker, without its rotation and rotation Jacobian. Class attribute (A/B runs)
     position_markers_for_forces = True
+    rotation_parameters = "euler_parameters"  # frame-node rotation coordinates (ffrf._NODE_TYPES)
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -203,7 +204,8 @@ class FlexibleLegFactory:
         rot = frame_from_axis(point_b - point_a, hint) @ frame_from_axis(p_b - p_a).T
         origin = np.asarray(point_a) - rot @ p_a
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
-                              velocity_m_s=velocity, gravity_m_s2=gravity, name=name)
+                              velocity_m_s=velocity, gravity_m_s2=gravity, name=name,
+                              rotation_parameters=self.rotation_parameters)
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         if self.position_markers_for_forces:  # same point and weights, no marker rotation
