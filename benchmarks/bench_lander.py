@@ -36,6 +36,24 @@ def _timed_run(case, model, cpu: bool = False):
     return (*out, time.process_time() - c0) if cpu else out
 
 
+def _timed_rigid_equal_settings(case):
+    """--model rigid with the flexible model's solver settings on top of its own (adaptive step,
+    Newton tolerances and iteration limit of ``configure_flexible_solver``): the equal-settings
+    partner of the flexible run (same step, output step and Newton settings). CPU s and result."""
+    from flexland.engine.exudyn import rlv_lander, runner
+
+    c0 = time.process_time()
+    built = rlv_lander.build_model(case, "rigid")
+    base = built.configure
+
+    def configure(settings):
+        base(settings)
+        rlv_lander.configure_flexible_solver(settings, case.leg.flexible_newton_max_iterations)
+    built.configure = configure
+    r = runner.run(built, case, "rigid")
+    return time.process_time() - c0, r
+
+
 def model_fingerprint() -> str:
     """Hash of the case file and the two leg part files: the stored reference path applies only
     to the model it was computed with."""
@@ -76,6 +94,7 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     _timed_run(load_case(CASE, ["simulation.end_time_s=0.001"]), "flexible")
     t_rigid, rigid, c_rigid = _timed_run(case, "rigid", cpu=True)
     t_flex, flex, c_flex = _timed_run(case, "flexible", cpu=True)
+    c_rigid_eq, rigid_eq = _timed_rigid_equal_settings(case)
     ratio = t_flex / t_rigid
     pr, pf = headline_metrics(rigid, SYSTEM), headline_metrics(flex, SYSTEM)
     impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2
@@ -91,6 +110,14 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
         fig("lander_flexible_over_rigid_cpu_ratio", c_flex / c_rigid, "x",
             f"the same on process CPU time (rigid {c_rigid:.2f} s, flexible {c_flex:.2f} s; less sensitive to "
             "other load on the shared machine)", "<= 5 (issue 16)"),
+        fig("lander_flexible_over_rigid_equal_settings_cpu_ratio", c_flex / c_rigid_eq, "x",
+            f"headline (issue 16 at equal settings): CPU of the same flexible run / CPU of --model "
+            f"rigid with the flexible model's solver settings (same step {case.simulation.step_s:g} s, "
+            f"output step, adaptive step, Newton tolerances and limit "
+            f"{case.leg.flexible_newton_max_iterations}): rigid {c_rigid_eq:.2f} s CPU "
+            f"({rigid_eq.meta.get('steps')} steps, {rigid_eq.meta.get('newton_iterations')} Newton "
+            f"iterations, {rigid_eq.meta.get('jacobian_updates')} Jacobians), flexible {c_flex:.2f} s; "
+            f"exudyn module {_module_name()}", "<= 5 (issue 16)", "speed"),
         fig("lander_flexible_wall_per_simulated_s", t_flex / t_end, "s/s",
             "flexible lander wall time per simulated second (informative; shared machine)"),
         fig("lander_flexible_energy_error", e_err, "-",
@@ -146,8 +173,7 @@ def speed_settings_figures(case_path, t_end, flex, c_flex, c_rigid) -> list[dict
     ref, new = leg_peaks(flex), leg_peaks(flex_s)
     change = {k: abs(new[k] / ref[k] - 1.0) for k in ref}
     worst = max(change, key=change.get)
-    module = "exudynCPPfast (EXUDYN_MODULE=fast)" if "fast" in os.environ.get("EXUDYN_MODULE", "") \
-        else "exudynCPP (default module)"
+    module = _module_name()
     note = (f"{', '.join(SPEED_SETTINGS)}; flexible {c_flex_s:.2f} s CPU ({flex_s.meta.get('steps')} "
             f"steps, {flex_s.meta.get('newton_iterations')} Newton iterations, "
             f"{flex_s.meta.get('jacobian_updates')} Jacobians) vs {c_flex:.2f} s with the case "
@@ -166,6 +192,11 @@ def speed_settings_figures(case_path, t_end, flex, c_flex, c_rigid) -> list[dict
             f"(largest: {worst}; " + ", ".join(f"{k} {v:.1e}" for k, v in change.items()) + ")",
             "<= 0.01", "accuracy", {"max": 0.01}),
     ]
+
+
+def _module_name() -> str:
+    return ("exudynCPPfast (EXUDYN_MODULE=fast)" if "fast" in os.environ.get("EXUDYN_MODULE", "")
+            else "exudynCPP (default module)")
 
 
 def plot_cost_vs_modes(n_modes, wall_s, path):
