@@ -100,7 +100,7 @@ class Leg:
     flexible_newton_max_iterations: int = quantity(
         25, ge=4, le=100, doc="Newton iterations of --model flexible before a step is halved "
         "(issue 16: 12 cuts the Jacobians of failing stick-slip steps, -30 % CPU at sea, peaks "
-        "within 0.25 %; the case default keeps 25)")
+        "within 0.25 %; the lander cases set 12, cases/rlv_all_legs.toml)")
 
     def validate(self) -> str | None:
         if self.aux_hinge_height_m >= self.strut_hinge_height_m:

@@ -13,7 +13,7 @@ from flexland.errors import UserInputError
 def test_newton_limit_reaches_the_solver_settings(repo):
     case = load_case(repo / "cases" / "rlv_sea_1_2_1.toml", ["leg.flexible_newton_max_iterations=12"])
     assert case.leg.flexible_newton_max_iterations == 12
-    assert load_case(repo / "cases" / "rlv_all_legs.toml").leg.flexible_newton_max_iterations == 25
+    assert load_case(repo / "cases" / "rlv_all_legs.toml").leg.flexible_newton_max_iterations == 12  # perf4
     s = exu.SimulationSettings()
     configure_flexible_solver(s, case.leg.flexible_newton_max_iterations)
     assert s.timeIntegration.newton.maxIterations == 12

@@ -195,11 +195,16 @@ def configure_flexible_solver(settings, max_iterations: int = 25) -> None:
     steps over 0.5 s, all near touchdown), and tolerances suit N-scale residuals (rel. 1e-7).
     Halving simulation.step_s changes the flexible peaks by < 0.1 %.
 
-    Measured and not taken (issue 16, 0.5 s all-legs run): ``newton.maxIterations`` 12 (a
-    failing step gives up sooner: Jacobians 1519 -> ~690, -20 % CPU) and relative tolerance
-    1e-6 (-10 %) keep the headline peaks within 1e-4, but change where the step halves near
-    touchdown: the sampled rise times move by 1 % and the footpad contact spike by up to 2.7 %
-    (rlv_sea_1_2_1), beyond the stored flexible regression tolerance (2e-3)."""
+    ``max_iterations`` is the case key ``leg.flexible_newton_max_iterations`` (the lander cases
+    set 12 since issue 16 / perf4: a step failing at a stick-slip event gives up after 4
+    full-Newton iterations, each with a numerical FFRF Jacobian, instead of 17; all-legs 0.5 s
+    776 -> 446 Jacobians, ~ -15 % CPU, headline peaks within 1.5e-5 and the sampled
+    ground-force spike within 4.6e-4; with 8 a failing step never refreshes its Jacobian
+    (exudyn's maxModifiedNewtonIterations is 8) and the run is 3x slower). Measured and not
+    taken: relative tolerance 1e-6 (-10 %), modified-Newton contractivity 0.2 / 0.3 or
+    maxModifiedNewtonIterations 4 (-10 to -20 %): these move where the step halves near
+    touchdown, and the sampled touchdown spike of the ground force by 5-8 %
+    (benchmarks/results/2026-12-15-perf4/README.md)."""
     ti = settings.timeIntegration
     ti.adaptiveStep = True
     ti.minimumStepSize = 1e-8
