@@ -54,14 +54,28 @@ def _timed_rigid_equal_settings(case):
     return time.process_time() - c0, r
 
 
-def model_fingerprint() -> str:
-    """Hash of the case file and the two leg part files: the stored reference path applies only
-    to the model it was computed with."""
+# solver settings, not model data: a reference path stays valid when only these change (the
+# acceptance check is exactly that a solver change keeps the peaks)
+SOLVER_KEYS = {"simulation": ("step_s", "output_step_s"), "leg": ("flexible_newton_max_iterations",)}
+
+
+def model_fingerprint(case_text: str | None = None) -> str:
+    """Hash of the case's model data (its TOML content without comments, [provenance] and
+    SOLVER_KEYS) and of the two leg part files: the stored reference path applies only to the
+    model it was computed with. ``case_text``: another version of the case file (tests)."""
     import hashlib
+    import json
+    import tomllib
 
     root = CASE.parents[1]
-    files = [CASE, root / "fem_meshes" / "rlv_main_strut.toml", root / "fem_meshes" / "rlv_aux_beam.toml"]
-    return hashlib.sha256(b"".join(f.read_bytes() for f in files)).hexdigest()[:16]
+    data = tomllib.loads(CASE.read_text() if case_text is None else case_text)
+    data.pop("provenance", None)  # labels of the keys, not model data
+    for section, keys in SOLVER_KEYS.items():
+        for k in keys:
+            data.get(section, {}).pop(k, None)
+    parts = [root / "fem_meshes" / "rlv_main_strut.toml", root / "fem_meshes" / "rlv_aux_beam.toml"]
+    blob = json.dumps(data, sort_keys=True).encode() + b"".join(f.read_bytes() for f in parts)
+    return hashlib.sha256(blob).hexdigest()[:16]
 
 
 def reference_figures(flex_metrics: dict, t_end: float) -> list[dict]:
