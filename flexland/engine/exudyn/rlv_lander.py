@@ -198,8 +198,8 @@ def configure_flexible_solver(settings, max_iterations: int = 25) -> None:
     ``max_iterations`` is the case key ``leg.flexible_newton_max_iterations`` (the lander cases
     set 12 since issue 16 / perf4: a step failing at a stick-slip event gives up after 4
     full-Newton iterations, each with a numerical FFRF Jacobian, instead of 17; all-legs 0.5 s
-    776 -> 446 Jacobians, ~ -15 % CPU, headline peaks within 1.5e-5 and the sampled
-    ground-force spike within 4.6e-4; with 8 a failing step never refreshes its Jacobian
+    776 -> 446 Jacobians, -10 to -15 % CPU (sea case -25 %), headline peaks within 1.5e-5 and
+    the sampled ground-force spike within 4.6e-4; with 8 a failing step never refreshes its Jacobian
     (exudyn's maxModifiedNewtonIterations is 8) and the run is 3x slower). Measured and not
     taken: relative tolerance 1e-6 (-10 %), modified-Newton contractivity 0.2 / 0.3 or
     maxModifiedNewtonIterations 4 (-10 to -20 %): these move where the step halves near
