@@ -36,22 +36,57 @@ def _timed_run(case, model, cpu: bool = False):
     return (*out, time.process_time() - c0) if cpu else out
 
 
-def model_fingerprint() -> str:
-    """Hash of the case file and the two leg part files: the stored reference path applies only
-    to the model it was computed with."""
+def _timed_rigid_equal_settings(case):
+    """--model rigid with the flexible model's solver settings on top of its own (adaptive step,
+    Newton tolerances and iteration limit of ``configure_flexible_solver``): the equal-settings
+    partner of the flexible run (same step, output step and Newton settings). CPU s and result."""
+    from flexland.engine.exudyn import rlv_lander, runner
+
+    c0 = time.process_time()
+    built = rlv_lander.build_model(case, "rigid")
+    base = built.configure
+
+    def configure(settings):
+        base(settings)
+        rlv_lander.configure_flexible_solver(settings, case.leg.flexible_newton_max_iterations)
+    built.configure = configure
+    r = runner.run(built, case, "rigid")
+    return time.process_time() - c0, r
+
+
+# solver settings, not model data: a reference path stays valid when only these change (the
+# acceptance check is exactly that a solver change keeps the peaks)
+SOLVER_KEYS = {"simulation": ("step_s", "output_step_s"), "leg": ("flexible_newton_max_iterations",)}
+
+
+def model_fingerprint(case_text: str | None = None) -> str:
+    """Hash of the case's model data (its TOML content without comments, [provenance] and
+    SOLVER_KEYS) and of the two leg part files: the stored reference path applies only to the
+    model it was computed with. ``case_text``: another version of the case file (tests)."""
     import hashlib
+    import json
+    import tomllib
 
     root = CASE.parents[1]
-    files = [CASE, root / "fem_meshes" / "rlv_main_strut.toml", root / "fem_meshes" / "rlv_aux_beam.toml"]
-    return hashlib.sha256(b"".join(f.read_bytes() for f in files)).hexdigest()[:16]
+    data = tomllib.loads(CASE.read_text() if case_text is None else case_text)
+    data.pop("provenance", None)  # labels of the keys, not model data
+    for section, keys in SOLVER_KEYS.items():
+        for k in keys:
+            data.get(section, {}).pop(k, None)
+    parts = [root / "fem_meshes" / "rlv_main_strut.toml", root / "fem_meshes" / "rlv_aux_beam.toml"]
+    blob = json.dumps(data, sort_keys=True).encode() + b"".join(f.read_bytes() for f in parts)
+    return hashlib.sha256(blob).hexdigest()[:16]
 
 
 def reference_figures(flex_metrics: dict, t_end: float) -> list[dict]:
     """Peaks of this run vs the stored reference path (the code before the issue-16 speed work)."""
     import json
 
-    ref = json.loads(REFERENCE.read_text()).get(REF_KEY, {})
-    if t_end != 0.5 or ref.get("model_fingerprint") != model_fingerprint():
+    # the stored entry whose fingerprint matches the current case and part files (entries are
+    # added, never overwritten, when the model changes)
+    refs = [v for k, v in json.loads(REFERENCE.read_text()).items() if k.startswith(REF_KEY)]
+    ref = next((v for v in refs if v.get("model_fingerprint") == model_fingerprint()), {})
+    if t_end != 0.5 or not ref:
         why = "smoke run" if t_end != 0.5 else "the case or part files changed since the reference path was stored"
         return [fig("lander_flexible_peak_change_vs_reference_path", None, "-", f"skipped: {why}",
                     "<= 0.01", "accuracy")]
@@ -73,6 +108,7 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
     _timed_run(load_case(CASE, ["simulation.end_time_s=0.001"]), "flexible")
     t_rigid, rigid, c_rigid = _timed_run(case, "rigid", cpu=True)
     t_flex, flex, c_flex = _timed_run(case, "flexible", cpu=True)
+    c_rigid_eq, rigid_eq = _timed_rigid_equal_settings(case)
     ratio = t_flex / t_rigid
     pr, pf = headline_metrics(rigid, SYSTEM), headline_metrics(flex, SYSTEM)
     impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2
@@ -88,6 +124,14 @@ def run(smoke: bool, out_dir=None) -> list[dict]:
         fig("lander_flexible_over_rigid_cpu_ratio", c_flex / c_rigid, "x",
             f"the same on process CPU time (rigid {c_rigid:.2f} s, flexible {c_flex:.2f} s; less sensitive to "
             "other load on the shared machine)", "<= 5 (issue 16)"),
+        fig("lander_flexible_over_rigid_equal_settings_cpu_ratio", c_flex / c_rigid_eq, "x",
+            f"headline (issue 16 at equal settings): CPU of the same flexible run / CPU of --model "
+            f"rigid with the flexible model's solver settings (same step {case.simulation.step_s:g} s, "
+            f"output step, adaptive step, Newton tolerances and limit "
+            f"{case.leg.flexible_newton_max_iterations}): rigid {c_rigid_eq:.2f} s CPU "
+            f"({rigid_eq.meta.get('steps')} steps, {rigid_eq.meta.get('newton_iterations')} Newton "
+            f"iterations, {rigid_eq.meta.get('jacobian_updates')} Jacobians), flexible {c_flex:.2f} s; "
+            f"exudyn module {_module_name()}", "<= 5 (issue 16)", "speed"),
         fig("lander_flexible_wall_per_simulated_s", t_flex / t_end, "s/s",
             "flexible lander wall time per simulated second (informative; shared machine)"),
         fig("lander_flexible_energy_error", e_err, "-",
@@ -143,8 +187,7 @@ def speed_settings_figures(case_path, t_end, flex, c_flex, c_rigid) -> list[dict
     ref, new = leg_peaks(flex), leg_peaks(flex_s)
     change = {k: abs(new[k] / ref[k] - 1.0) for k in ref}
     worst = max(change, key=change.get)
-    module = "exudynCPPfast (EXUDYN_MODULE=fast)" if "fast" in os.environ.get("EXUDYN_MODULE", "") \
-        else "exudynCPP (default module)"
+    module = _module_name()
     note = (f"{', '.join(SPEED_SETTINGS)}; flexible {c_flex_s:.2f} s CPU ({flex_s.meta.get('steps')} "
             f"steps, {flex_s.meta.get('newton_iterations')} Newton iterations, "
             f"{flex_s.meta.get('jacobian_updates')} Jacobians) vs {c_flex:.2f} s with the case "
@@ -163,6 +206,11 @@ def speed_settings_figures(case_path, t_end, flex, c_flex, c_rigid) -> list[dict
             f"(largest: {worst}; " + ", ".join(f"{k} {v:.1e}" for k, v in change.items()) + ")",
             "<= 0.01", "accuracy", {"max": 0.01}),
     ]
+
+
+def _module_name() -> str:
+    return ("exudynCPPfast (EXUDYN_MODULE=fast)" if "fast" in os.environ.get("EXUDYN_MODULE", "")
+            else "exudynCPP (default module)")
 
 
 def plot_cost_vs_modes(n_modes, wall_s, path):
