@@ -31,9 +31,12 @@ from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, bu
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
-STUDY_SINGLE_SEEDS = tuple(range(6))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(10))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS)
-STUDY_NULL_SEEDS = tuple(range(30))
+# session-5 study (fresh: scenario and campaign seeds disjoint from every earlier study;
+# session 4 used scenario seeds 0-5 / 0-9 / 0-29 and campaign seeds 1000+10s+i / 500+s / 700+s)
+STUDY_SINGLE_SEEDS = tuple(range(300, 306))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(300, 316))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(300, 330))
+SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 500, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
 
@@ -50,7 +53,7 @@ def _load() -> float:
 
 
 def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
-                 sizing: dict | None = None, workers: int = 2, partners: str = "top") -> dict:
+                 sizing: dict | None = None, workers: int = 2, partners: str = "all") -> dict:
     """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
     if sizing is None:
         d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
@@ -69,7 +72,13 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
                 "reason": "error", "wall_s": time.perf_counter() - t0, "load_avg_1min": _load()}
     wall = time.perf_counter() - t0
     rk = doc["ranking"]
-    return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
+    order = doc.get("order")
+    # the decision's top (by BIC), for recomputing the decision at other thresholds
+    dec = next((e for e in rk if e["cause"] == order["by_bic"][0]), rk[0]) if order else (rk[0] if rk else None)
+    return {"order": order, "partners": partners,
+            "decided": ({"cause": dec["cause"], "delta_bic": dec["delta_bic"], "score": dec["score"],
+                         "extended_score": dec.get("extended_score", dec["score"])} if dec else None),
+            "sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
             "form": scn.form, "snr_weakest_run": snr, "named": doc["cause"],
             "named_form": doc.get("form"), "named_secondary": doc.get("secondary"),
             "rank2": rk[1]["cause"] if len(rk) > 1 else None, "gain": doc["gain"],
@@ -107,7 +116,7 @@ def null_named(row, t_bic: float, t_gain: float, margin: float) -> bool:
     of its score."""
     if row.get("error"):
         return False
-    top = row["causes"][0]
+    top = row.get("decided") or row["causes"][0]
     ext_score = top.get("extended_score", top["score"])
     ext_dbic = row.get("extended_delta_bic") or top["delta_bic"]
     if not (top["delta_bic"] > t_bic and ext_score >= t_gain):
@@ -139,9 +148,10 @@ def _scenarios() -> list:
     draws (effect, nominal rig, sensors) are redrawn until the effect reaches MIN_SNR in the
     weakest run; two-effect campaigns size the secondary to [MIN_SNR, main SNR / DOMINANCE]
     (tests/support/diagnosis_scenarios.py)."""
-    single = [("single", c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
-    two = [("two", None, s, 500 + s) for s in STUDY_TWO_SEEDS]
-    null = [("null", None, s, 700 + s) for s in STUDY_NULL_SEEDS]
+    single = [("single", c, s, SINGLE_CSEED + 10 * s + i) for s in STUDY_SINGLE_SEEDS
+              for i, c in enumerate(CAUSE_IDS)]
+    two = [("two", None, s, TWO_CSEED + s) for s in STUDY_TWO_SEEDS]
+    null = [("null", None, s, NULL_CSEED + s) for s in STUDY_NULL_SEEDS]
     # interleaved (effects and nulls alternate), so that a study cut short stays balanced
     out, groups = [], [single, null, two]
     while any(groups):
@@ -246,13 +256,42 @@ def confusion_markdown(table: dict) -> str:
     return "\n".join(lines)
 
 
+def clopper_pearson(k: int, n: int, level: float = 0.95) -> list:
+    """Exact two-sided binomial interval of k/n."""
+    from scipy.stats import beta
+    a = (1.0 - level) / 2.0
+    lo = float(beta.ppf(a, k, n - k + 1)) if k > 0 else 0.0
+    hi = float(beta.ppf(1.0 - a, k + 1, n - k)) if k < n else 1.0
+    return [lo, hi]
+
+
+def order_changes(rows) -> list:
+    """Rows whose pair was reordered by each part's own effect (diagnose's order rule), and
+    whether the order after the change names the hidden main cause."""
+    out = []
+    for r in rows:
+        o = r.get("order")
+        if o and o.get("swapped"):
+            out.append({"scenario": r["scenario"], "by_bic": o["by_bic"], "order": o["order"],
+                        "effects": o["effects"], "expected": r["expected"], "secondary": r["secondary"],
+                        "right": r["named"] == r["expected"]})
+    return out
+
+
 def summarise(rows) -> dict:
     effects = [r for r in rows if r["expected"]]
     single = [r for r in effects if not r["secondary"]]
     two = [r for r in effects if r["secondary"]]
     nulls = [r for r in rows if not r["expected"]]
     gains = [r["gain"] for r in effects if r["named"] == r["expected"]]
+    n_fp = sum(r["named"] is not None for r in nulls)
+    false_sec = [r["scenario"] for r in single if r.get("named_secondary")]
     return {
+        "null_false_positives": n_fp, "null_false_positive_ci95": clopper_pearson(n_fp, len(nulls)),
+        "false_secondary_rate": len(false_sec) / max(len(single), 1),
+        "false_secondary": false_sec, "false_secondary_ci95": clopper_pearson(len(false_sec), len(single)),
+        "order_changes": order_changes(rows),
+        "n_ordered": sum(bool(r.get("order")) for r in rows),
         "top1_accuracy": sum(r["named"] == r["expected"] for r in effects) / max(len(effects), 1),
         "top1_single": sum(r["named"] == r["expected"] for r in single) / max(len(single), 1),
         "null_false_positive_rate": sum(r["named"] is not None for r in nulls) / max(len(nulls), 1),
@@ -350,7 +389,13 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
     """diagnose_study.json and .png from the rows; the benchmark figures."""
     summ = summarise(rows)
     load0 = meta.get("load_avg_1min_at_start", float("nan"))
-    doc = {**meta, "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
+    doc = {**meta, "seeds": {"single_scenario": list(STUDY_SINGLE_SEEDS), "two_scenario": list(STUDY_TWO_SEEDS),
+                             "null_scenario": list(STUDY_NULL_SEEDS),
+                             "campaign": {"single": f"{SINGLE_CSEED} + 10 s + cause index",
+                                          "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
+                                          "redraws": "+ 100000 x attempt (sizing)"}},
+           "rule": "partners='all', pair order by each part's own effect (docs/diagnosis.md, session 5)",
+           "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}
     (out / "diagnose_study.json").write_text(json.dumps(doc, indent=2, default=str))

@@ -33,12 +33,20 @@ def markdown(doc: dict) -> str:
         f"| top-1 over {len(eff)} effect campaigns | {_pct(s['top1_accuracy'])} ({n_ok}/{len(eff)}) | ≥ 95 % |",
         f"| top-1, single-cause only | {_pct(s['top1_single'])} | |",
         f"| top-1, two-effect (main cause) | {_pct(s['top1_two_effect'])} | |",
-        f"| null false positives | {_pct(s['null_false_positive_rate'])} ({n_fp}/{len(nulls)}) | ≤ 5 % |",
+        f"| null false positives | {_pct(s['null_false_positive_rate'])} ({n_fp}/{len(nulls)}"
+        + (f"; 95 % interval {_pct(s['null_false_positive_ci95'][0])}–{_pct(s['null_false_positive_ci95'][1])}"
+           if "null_false_positive_ci95" in s else "") + ") | ≤ 5 % |",
         f"| median gain (validate error beyond noise, correctly named) | {s['median_gain']:.2f} "
         f"(quartiles {q[0]:.2f}–{q[1]:.2f}, min {min(g) if g else 0:.2f}) | ≥ 0.8 |",
         f"| secondary cause ranked 2nd (two-effect) | {_pct(s['secondary_second'])} "
         f"({sum(r['rank2'] == r['secondary'] for r in two)}/{len(two)}) | ≥ 80 % |",
         f"| secondary named by the pair fit (dBIC > 10 over the main alone) | {_pct(s['secondary_named'])} | |",
+        *([f"| false secondary (a secondary named in a single-cause campaign) | {_pct(s['false_secondary_rate'])} "
+           f"({len(s['false_secondary'])}/{s['n_single']}; 95 % interval {_pct(s['false_secondary_ci95'][0])}–"
+           f"{_pct(s['false_secondary_ci95'][1])}) | reported |",
+           f"| pair order changed by the parts' own effects | {len(s['order_changes'])} of {s['n_ordered']} "
+           f"ordered pairs ({sum(c['right'] for c in s['order_changes'])} to the hidden main cause) | |"]
+          if "false_secondary" in s else []),
         f"| wall time per 3-run campaign (median / max) | {s['wall_s_median']:.0f} s / {s['wall_s_max']:.0f} s | |",
         f"| wall time, 5-run campaign as the CLI runs it (report, figures; no ISO) | "
         f"{doc['wall_5run_campaign_s']:.0f} s at load {doc.get('load_avg_1min_before_5run', float('nan')):.1f} | ≤ 120 s |",
@@ -59,6 +67,16 @@ def markdown(doc: dict) -> str:
         lines.append(f"- {r['scenario']}: named {r['named']}, 2nd {r['rank2']}"
                      + (" (pair fit)" if r.get("named_secondary") == r["secondary"] else "")
                      + ", SNR " + ", ".join(f"{k} {v:.1f}" for k, v in sn.items()))
+    if s.get("order_changes"):
+        lines += ["", "Pair order changed by the parts' own effects (noise sigmas):", ""]
+        lines += [f"- {c['scenario']}: BIC order {' + '.join(c['by_bic'])} → named {c['order'][0]} first ("
+                  + ", ".join(f"{k} {v:.1f}" for k, v in c["effects"].items()) + "); hidden main "
+                  f"{c['expected']}" + (f", secondary {c['secondary']}" if c["secondary"] else "")
+                  + (": right" if c["right"] else ": wrong") for c in s["order_changes"]]
+    if s.get("false_secondary"):
+        lines += ["", "Secondary named in single-cause campaigns:", ""]
+        lines += [f"- {r['scenario']}: {r['named']} + {r['named_secondary']}" for r in rows
+                  if r["scenario"] in s["false_secondary"]]
     miss = [r for r in eff if r["named"] != r["expected"]]
     lines += ["", "Misses:" if miss else "Misses: none.", ""]
     lines += [f"- {r['scenario']} (SNR {r['snr_weakest_run']:.1f}) → {r['named']}: {r['reason']}" for r in miss]

@@ -103,3 +103,66 @@ def _prediction_gap(ev, run, cond: dict, fa, fb) -> float:
         ya, yb = traces[0][c].y, traces[1][c].y
         errs.append(float(np.sqrt(np.mean((ya - yb) ** 2)) / max(np.ptp(ya), 1e-12)))
     return float(np.mean(errs))
+
+
+def part_effect(ev, cause, values: dict) -> float:
+    """A cause's own effect in noise units, the study's SNR statistic applied to the model:
+    per calibrate run and channel RMS(model with ``cause`` at ``values`` - baseline nominal
+    model) / the channel's noise sigma from the data; best channel per run, weakest run.
+    ``nan`` when no series run or no noise estimate."""
+    per_run = []
+    for run in ev.campaign.by_role("calibrate"):
+        if run.is_peaks or run.name not in ev.nominal:
+            continue
+        channels = list(ev.prepared[run.name].y)
+        tr = ev._traces(run, cause.overrides(ev.base_case(run), values), channels, cause.model)
+        noise = ev.raw_noise.get(run.name, {})
+        snrs = []
+        for c in channels:
+            sig = noise.get(c, 0.0)
+            if not sig > 0:
+                continue
+            b = ev.nominal[run.name][c]
+            d = tr[c].at(b.t) - b.y
+            snrs.append(float(np.sqrt(np.mean(d ** 2))) / sig)
+        if snrs:
+            per_run.append(max(snrs))
+    return float(min(per_run)) if per_run else float("nan")
+
+
+def pair_part_effects(ev, pair_key, params: dict, cause_of, spec) -> dict:
+    """{cause id: own effect} of each part of a fitted pair (:func:`part_effect`), each part
+    alone with its pair-fitted values, the other at nominal."""
+    out = {}
+    for k in pair_key:
+        c = cause_of((k,), spec)
+        out[c.id] = part_effect(ev, c, {p.name: params[p.name] for p in c.params})
+    return out
+
+
+def order_pair(by_bic: list, effects: dict) -> dict:
+    """The naming order of a supported pair ``by_bic`` = [top by BIC, secondary]: the part
+    with the larger own effect first; equal or unknown effects keep the BIC order. A
+    relabelling only (the decision is made before it)."""
+    a, b = by_bic
+    ea, eb = effects.get(a, float("nan")), effects.get(b, float("nan"))
+    swapped = bool(np.isfinite(ea) and np.isfinite(eb) and eb > ea)
+    return {"from": "pair", "by_bic": [a, b], "effects": {a: ea, b: eb}, "swapped": swapped,
+            "order": [b, a] if swapped else [a, b],
+            "definition": "own effect of each part alone (pair-fitted values, the other part at "
+                          "nominal): RMS of the model change vs the baseline model over the "
+                          "channel noise sigma, best channel, weakest calibrate run"}
+
+
+def apply_order(ranking: list, order: dict) -> None:
+    """Swap ranks 1 and 2 when ``order`` says so: the new second carries its pair figures
+    relative to the new first alone (the report's secondary line stays true)."""
+    if not order["swapped"]:
+        return
+    a, b = ranking[0], ranking[1]
+    pair = dict(b["pair"])
+    pair["delta_bic_over_top"] = float(b["bic"] - (a["bic"] - b["pair"]["delta_bic_over_top"]))
+    a["pair"] = pair
+    a["secondary"], b["secondary"] = True, False
+    b["primary_by_effect"] = True
+    ranking[0], ranking[1] = b, a

@@ -98,14 +98,15 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
-             report: bool = True, iso: bool = False, partners: str = "top") -> dict:
+             report: bool = True, iso: bool = False, partners: str = "all") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
-    ``partners``: the two-cause fits pair the top cause with the next N_COMBO_PARTNERS
-    candidates of positive dBIC (``"top"``, the frozen rule) or with every other candidate
-    (``"all"``: finds a secondary that the main effect masks in the single fits; not yet
-    covered by a null study, so not the default)."""
+    ``partners``: the two-cause fits pair the top cause with every other same-model
+    candidate (``"all"``, the session-5 rule: finds a secondary that the main effect masks
+    in the single fits) or with the next N_COMBO_PARTNERS candidates of positive dBIC
+    (``"top"``, the session-4 rule). A supported pair is then named in the order of each
+    part's own effect (:func:`compete.order_pair`), after the naming decision."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
@@ -208,10 +209,21 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         named = False
         top["vetoed_by"] = "sensor_lowpass"
     ext = ext_model if named else None
+    order = None
+    if named and len(ranking) > 1 and ranking[1].get("secondary"):
+        # relabelling after the decision: each part's own effect in the pair fit
+        order = compete.order_pair([top["cause"], ranking[1]["cause"]], compete.pair_part_effects(
+            ev, top["key"] + ranking[1]["key"], ext_model["params"], _cause_of, spec))
+        compete.apply_order(ranking, order)
+        ranking[0]["extended_score"] = ext_model["score"]
+        _progress(f"pair order by own effect: {order['order']} (effects " + ", ".join(
+            f"{k} {v:.1f}" for k, v in order["effects"].items()) + ")", quiet)
+    first = ranking[0] if named else None
     sep = compete.separability(ev, ranking, spec, _cause_of, SEPARABLE_DELTA_BIC) if named else None
     doc = {
-        "cause": top["cause"] if named else None,
-        "form": top.get("form") if named else None,
+        "cause": first["cause"] if named else None,
+        "form": first.get("form") if named else None,
+        "order": order,
         "secondary": (ranking[1]["cause"] if named and ranking[1].get("secondary") else None)
         if len(ranking) > 1 else None,
         "ranking": ranking,
@@ -236,7 +248,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
-                     "reason": _reason(top, named, art)},
+                     "reason": _reason(top, named, art) + _order_note(order)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains, "noise": ev.noise_estimates(),
                      "note": "touchdown instant in data time per run, gauge gain per channel "
@@ -305,6 +317,15 @@ def _score_artefact(a, n, n_eff, sigma2, bic0, aic0, base, base_val) -> dict | N
     return dict(a, delta_bic=float(bic0 - bic), delta_aic=float(aic0 - aic),
                 score=float(1.0 - new_x / old_x) if old_x > 0 else 0.0,
                 score_raw=float(1.0 - new / old) if old > 0 else 0.0)
+
+
+def _order_note(order) -> str:
+    if not order:
+        return ""
+    (a, ea), (b, eb) = order["effects"].items()
+    return (f"; order from the pair fit: {order['order'][0]} first by its own effect ({a} {ea:.1f}, "
+            f"{b} {eb:.1f} noise sigmas; " + ("swapped from the BIC order" if order["swapped"]
+                                             else "as the BIC order") + ")")
 
 
 def _reason(top, named: bool, art=None) -> str:

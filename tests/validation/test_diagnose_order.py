@@ -1,0 +1,85 @@
+"""The pair order rule of :mod:`flexland.validation.compete` (session 5): a supported pair is
+named in the order of each part's own effect, a relabelling after the naming decision. Pure
+logic on a fake evaluator and tiny ranking dicts (no simulation)."""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from flexland.validation import compete
+
+T = np.linspace(0.0, 0.1, 201)
+
+
+class _Param:
+    def __init__(self, name):
+        self.name = name
+
+
+class _Cause:
+    """A cause whose model signal is the baseline plus ``gain`` x its parameter."""
+
+    def __init__(self, cid, pname):
+        self.id, self.params, self.model = cid, (_Param(pname),), "rigid"
+
+    def overrides(self, case, values):
+        return {self.params[0].name: values[self.params[0].name]}
+
+
+def _fake_ev(noise=None):
+    base = {"accel": SimpleNamespace(t=T, y=np.sin(40 * T)), "force": SimpleNamespace(t=T, y=np.cos(30 * T))}
+    runs = [SimpleNamespace(name=n, is_peaks=False) for n in ("r1", "r2")]
+
+    def traces(run, ov, channels, model):
+        # parameter "a" moves accel, "b" moves force; run r2 sees half of every effect
+        k = 0.5 if run.name == "r2" else 1.0
+        out = {}
+        for c in channels:
+            y = base[c].y + k * (ov.get("a", 0.0) if c == "accel" else ov.get("b", 0.0))
+            out[c] = SimpleNamespace(t=T, y=y, at=lambda tq, y=y: np.interp(tq, T, y))
+        return out
+
+    return SimpleNamespace(
+        campaign=SimpleNamespace(by_role=lambda role: runs),
+        nominal={r.name: base for r in runs},
+        prepared={r.name: SimpleNamespace(y={"accel": None, "force": None}) for r in runs},
+        raw_noise={r.name: noise or {"accel": 0.1, "force": 0.1} for r in runs},
+        base_case=lambda run: None, _traces=traces)
+
+
+def test_part_effect_is_rms_change_over_noise_best_channel_weakest_run():
+    ev = _fake_ev()
+    # accel moved by 2.0 in r1 and 1.0 in r2: weakest run 1.0 / 0.1 noise = 10 sigma
+    assert np.isclose(compete.part_effect(ev, _Cause("A", "a"), {"a": 2.0}), 10.0)
+    ev2 = _fake_ev({"accel": 0.4, "force": 0.1})
+    assert np.isclose(compete.part_effect(ev2, _Cause("A", "a"), {"a": 2.0}), 2.5)
+
+
+def test_pair_parts_are_split_and_the_larger_own_effect_is_named_first():
+    ev = _fake_ev()
+    causes = {"A": _Cause("A", "a"), "B": _Cause("B", "b")}
+    effects = compete.pair_part_effects(ev, ("A", "B"), {"a": 0.3, "b": 1.2},
+                                        lambda key, spec: causes[key[0]], None)
+    assert np.isclose(effects["A"], 1.5) and np.isclose(effects["B"], 6.0)
+    order = compete.order_pair(["A", "B"], effects)
+    assert order["swapped"] and order["order"] == ["B", "A"] and order["from"] == "pair"
+    kept = compete.order_pair(["A", "B"], {"A": 6.0, "B": 1.5})
+    assert not kept["swapped"] and kept["order"] == ["A", "B"]
+    # unknown or equal effects keep the BIC order
+    assert not compete.order_pair(["A", "B"], {"A": float("nan"), "B": 3.0})["swapped"]
+    assert not compete.order_pair(["A", "B"], {"A": 3.0, "B": 3.0})["swapped"]
+
+
+def test_apply_order_swaps_ranks_and_restates_the_pair_against_the_new_first():
+    a = {"cause": "A", "bic": 100.0, "secondary": False}
+    b = {"cause": "B", "bic": 130.0, "secondary": True,
+         "pair": {"delta_bic_over_top": 25.0, "validate_error": 0.1}}  # pair BIC 75
+    c = {"cause": "C", "bic": 140.0}
+    ranking = [a, b, c]
+    compete.apply_order(ranking, {"swapped": False})
+    assert [e["cause"] for e in ranking] == ["A", "B", "C"]
+    compete.apply_order(ranking, {"swapped": True})
+    assert [e["cause"] for e in ranking] == ["B", "A", "C"]
+    assert ranking[1]["secondary"] and not ranking[0]["secondary"]
+    assert np.isclose(ranking[1]["pair"]["delta_bic_over_top"], 130.0 - 75.0)
