@@ -194,7 +194,9 @@ def study_task(spec, workers: int = 2) -> dict:
     if sizing is not None:
         sizing["sizing_wall_s"] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
-        return run_campaign(scn, seed, tmp, sizing=sizing, workers=workers)
+        row = run_campaign(scn, seed, tmp, sizing=sizing, workers=workers)
+    row["started_unix"], row["finished_unix"] = time.time() - (time.perf_counter() - t0), time.time()
+    return row
 
 
 def _log_row(r, log) -> None:
@@ -461,8 +463,15 @@ if __name__ == "__main__":
         order = {spec: i for i, spec in enumerate(_scenarios())}
         rows.sort(key=lambda r: order.get(_spec_of(r), len(order)))
         t5 = json.loads((RESULTS / "diagnose" / "timing_5run.json").read_text())
-        figs = write_study(out, rows, {"command": "python -m benchmarks --only diagnose --out DIR (cut short; "
-                                                  "summarised by python -m benchmarks.bench_diagnose from-rows DIR)"},
+        meta = {"command": "python -m benchmarks --only diagnose --out DIR (cut short or run in parts; "
+                           "summarised by python -m benchmarks.bench_diagnose from-rows DIR)",
+                "rows_files": sorted(f.name for f in out.glob("diagnose_study_rows*.jsonl"))}
+        stamped = [r for r in rows if r.get("finished_unix")]
+        if stamped:  # first campaign start to last campaign end, from the rows' time stamps
+            meta["study_wall_s"] = max(r["finished_unix"] for r in stamped) - min(r["started_unix"] for r in stamped)
+            meta["study_span_utc"] = [time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(t)) for t in
+                                      (min(r["started_unix"] for r in stamped), max(r["finished_unix"] for r in stamped))]
+        figs = write_study(out, rows, meta,
                            t5["wall_5run_campaign_s"], t5["load_avg_1min_before"])
         for f in figs:
             f["benchmark"] = "bench_diagnose"
