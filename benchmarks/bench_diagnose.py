@@ -25,8 +25,8 @@ from pathlib import Path
 
 from benchmarks.figures import fig as _fig
 from flexland.validation.diagnose import diagnose
-from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, build, null_scenario,
-                                               single_cause, sized, two_effect_sized)
+from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, TWO_EFFECT_PAIRS, build,
+                                               null_scenario, single_cause, sized, two_effect_sized)
 
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
@@ -188,9 +188,37 @@ def make_scenario(spec):
 
 
 def study_task(spec, workers: int = 2) -> dict:
-    """One study campaign: size, build, diagnose (a process-pool task)."""
+    """One study campaign: size, build, diagnose (a process-pool task). A failure outside
+    diagnose (sizing, building) is a row with ``error`` too, not the end of the study."""
+    try:
+        return _study_task(spec, workers)
+    except Exception as exc:
+        import traceback
+        return dict(_spec_row(spec), named="error", error=f"{type(exc).__name__}: {exc}",
+                    traceback=traceback.format_exc())
+
+
+def _spec_row(spec) -> dict:
+    """A row of a study spec without a diagnosis (a failure, or an effect not sized)."""
+    kind, cause, s, seed = spec
+    main, sec = TWO_EFFECT_PAIRS[s % len(TWO_EFFECT_PAIRS)] if kind == "two" else (cause, None)
+    return {"scenario": (f"two_{main}+{sec}_s{s}" if kind == "two" else f"{kind}_{cause or ''}_s{s}"),
+            "seed": seed, "spec": list(spec), "expected": main, "secondary": sec, "truth": {}, "sizing": None,
+                "form": "", "snr_weakest_run": 0.0, "named": "error", "named_form": None,
+                "named_secondary": None, "rank2": None, "gain": 0.0, "top": None, "order": None,
+                "causes": [{"cause": "error", "delta_bic": 0.0, "score": 0.0, "extended_score": 0.0}],
+                "artefact": None, "separability": None, "reason": "error", "wall_s": 0.0,
+                "load_avg_1min": _load()}
+
+
+def _study_task(spec, workers: int) -> dict:
     t0 = time.perf_counter()
     scn, seed, sizing = make_scenario(spec)
+    if scn is None:  # no draw met the sizing rules: no campaign (reported, not diagnosed)
+        return dict(_spec_row(spec), named=None, not_sized=True, sizing=sizing,
+                    reason=f"not sized: no draw met the sizing rules in {sizing['draws']} draws",
+                    started_unix=time.time() - (time.perf_counter() - t0), finished_unix=time.time(),
+                    wall_s=time.perf_counter() - t0)
     if sizing is not None:
         sizing["sizing_wall_s"] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
@@ -281,6 +309,8 @@ def order_changes(rows) -> list:
 
 
 def summarise(rows) -> dict:
+    not_sized = [r["scenario"] for r in rows if r.get("not_sized")]
+    rows = [r for r in rows if not r.get("not_sized")]
     effects = [r for r in rows if r["expected"]]
     single = [r for r in effects if not r["secondary"]]
     two = [r for r in effects if r["secondary"]]
@@ -294,6 +324,7 @@ def summarise(rows) -> dict:
         "false_secondary": false_sec, "false_secondary_ci95": clopper_pearson(len(false_sec), len(single)),
         "order_changes": order_changes(rows),
         "n_ordered": sum(bool(r.get("order")) for r in rows),
+        "not_sized": not_sized, "errors": [r["scenario"] for r in rows if r.get("error")],
         "top1_accuracy": sum(r["named"] == r["expected"] for r in effects) / max(len(effects), 1),
         "top1_single": sum(r["named"] == r["expected"] for r in single) / max(len(single), 1),
         "null_false_positive_rate": sum(r["named"] is not None for r in nulls) / max(len(nulls), 1),
@@ -401,7 +432,7 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}
     (out / "diagnose_study.json").write_text(json.dumps(doc, indent=2, default=str))
-    _figure(rows, summ, out / "diagnose_study.png")
+    _figure([r for r in rows if not r.get("not_sized")], summ, out / "diagnose_study.png")
     cm = confusion_markdown(summ["confusion"])
     return [
         fig("diagnose_top1_accuracy", summ["top1_accuracy"], "1",
