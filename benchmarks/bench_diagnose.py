@@ -308,6 +308,23 @@ def order_changes(rows) -> list:
     return out
 
 
+def _bic_order(effects, two) -> dict:
+    """The same rows named in the BIC order (the order rule undone: exact, the rule is a
+    relabelling recorded in ``order.by_bic``): the rule's net effect, not another study."""
+    def named(r):
+        o = r.get("order")
+        return o["by_bic"][0] if o and o.get("swapped") else r["named"]
+
+    def rank2(r):
+        o = r.get("order")
+        return o["by_bic"][1] if o and o.get("swapped") else r["rank2"]
+    return {"top1_accuracy": sum(named(r) == r["expected"] for r in effects) / max(len(effects), 1),
+            "top1_correct": sum(named(r) == r["expected"] for r in effects),
+            "top1_two_effect": sum(named(r) == r["expected"] for r in two) / max(len(two), 1),
+            "secondary_second": sum(rank2(r) == r["secondary"] for r in two) / max(len(two), 1),
+            "secondary_second_count": sum(rank2(r) == r["secondary"] for r in two)}
+
+
 def summarise(rows) -> dict:
     not_sized = [r["scenario"] for r in rows if r.get("not_sized")]
     rows = [r for r in rows if not r.get("not_sized")]
@@ -325,6 +342,7 @@ def summarise(rows) -> dict:
         "order_changes": order_changes(rows),
         "n_ordered": sum(bool(r.get("order")) for r in rows),
         "not_sized": not_sized, "errors": [r["scenario"] for r in rows if r.get("error")],
+        "bic_order": _bic_order(effects, two),
         "top1_accuracy": sum(r["named"] == r["expected"] for r in effects) / max(len(effects), 1),
         "top1_single": sum(r["named"] == r["expected"] for r in single) / max(len(single), 1),
         "null_false_positive_rate": sum(r["named"] is not None for r in nulls) / max(len(nulls), 1),

@@ -16,7 +16,8 @@ def _pct(x: float) -> str:
 
 def markdown(doc: dict) -> str:
     s = doc["summary"]
-    rows = doc["rows"]
+    not_sized = [r for r in doc["rows"] if r.get("not_sized")]
+    rows = [r for r in doc["rows"] if not r.get("not_sized")]
     eff = [r for r in rows if r["expected"]]
     two = [r for r in eff if r["secondary"]]
     nulls = [r for r in rows if not r["expected"]]
@@ -50,9 +51,15 @@ def markdown(doc: dict) -> str:
         f"| wall time per 3-run campaign (median / max) | {s['wall_s_median']:.0f} s / {s['wall_s_max']:.0f} s | |",
         f"| wall time, 5-run campaign as the CLI runs it (report, figures; no ISO) | "
         f"{doc['wall_5run_campaign_s']:.0f} s at load {doc.get('load_avg_1min_before_5run', float('nan')):.1f} | ≤ 120 s |",
+        *([f"| the same rows in the BIC order (order rule undone; exact) | top-1 {s['bic_order']['top1_correct']}/"
+           f"{len(eff)}, secondary 2nd {s['bic_order']['secondary_second_count']}/{len(two)} | |"]
+          if "bic_order" in s else []),
         f"| weakest effect (SNR, weakest run) | {s['snr_weakest_min']:.1f} | ≥ 5 by design |",
         f"| effects that did not reach 5σ within {MAX_DRAWS} draws | "
         f"{', '.join(s['sizing_draws']['not_reached']) or 'none'} | |",
+        *([f"| effects no draw could size within {MAX_DRAWS} draws (no campaign; not in the rates) | "
+           + ", ".join(f"{r['scenario']} (last draw: main alone {max(r['sizing']['snr'].values()):.1f}σ)"
+                       for r in not_sized) + " | |"] if not_sized else []),
         "", "Confusion (single-cause campaigns, hidden × named):", "",
         confusion_markdown(s["confusion"]), "",
     ]
