@@ -532,22 +532,29 @@ if __name__ == "__main__":
         specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
         n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
         study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
-    elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again, pair fits with all partners
-        want = set(sys.argv[2:])
-        path = RESULTS / "diagnose" / "whatif_partners_all.json"
+    elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again: [--partners top|all] NAMES
+        args = sys.argv[2:]
+        partners = "all"
+        if args[:1] == ["--partners"]:
+            partners, args = args[1], args[2:]
+        want = set(args)
+        path = RESULTS / "diagnose" / f"whatif_partners_{partners}.json"
         prev = json.loads(path.read_text())["rows"] if path.exists() else []
         rows = [r for r in prev if r["scenario"] not in want]  # earlier what-if rows are kept
         for spec in [_spec_of({"scenario": n}) for n in sorted(want)]:
             scn, seed, sizing = make_scenario(spec)
             if scn.name in want:
                 with tempfile.TemporaryDirectory() as tmp:
-                    rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners="all"))
+                    rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners=partners))
                 print(f"{scn.name}: named {rows[-1]['named']}, 2nd {rows[-1]['rank2']} (secondary "
                       f"{scn.secondary})", file=sys.stderr, flush=True)
         path.write_text(json.dumps(
-            {"command": "python -m benchmarks.bench_diagnose whatif-partners " + " ".join(sorted(r["scenario"] for r in rows)),
-             "what": "exploratory, not the pre-registered rule: study campaigns rediagnosed with two-cause "
-                     "fits of the top cause with every other candidate (diagnose(partners='all'))",
+            {"command": (f"python -m benchmarks.bench_diagnose whatif-partners --partners {partners} "
+                         + " ".join(sorted(r["scenario"] for r in rows))),
+             "what": (f"exploratory, not the committed study: study campaigns rediagnosed with diagnose(partners="
+                      f"'{partners}')" + (" (two-cause fits with every other candidate; session 4's study campaigns)"
+                                          if partners == "all" else " (the session-4 partner rule, with the "
+                                          "session-5 pair order rule; session 5's study campaigns)")),
              "rows": rows}, indent=2, default=str))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study
         path = RESULTS / "diagnose_null_calibration.json"
