@@ -98,7 +98,8 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
-             report: bool = True, iso: bool = False, partners: str = "all") -> dict:
+             report: bool = True, iso: bool = False, partners: str = "all",
+             pair_order: str = "effect") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
@@ -106,10 +107,13 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     candidate (``"all"``, the session-5 rule: finds a secondary that the main effect masks
     in the single fits) or with the next N_COMBO_PARTNERS candidates of positive dBIC
     (``"top"``, the session-4 rule). A supported pair is then named in the order of each
-    part's own effect (:func:`compete.order_pair`), after the naming decision."""
+    part's own effect (:func:`compete.order_pair`), after the naming decision
+    (``pair_order="effect"``, the session-5 rule) or kept in the BIC order (``"bic"``)."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
+    if pair_order not in ("effect", "bic"):
+        raise UserInputError(f"pair_order {pair_order!r}: expected 'effect' or 'bic'")
     camp = load_campaign(campaign_dir)
     if out_dir is not None:
         check_output_dir(out_dir)  # before the fits, not after them
@@ -210,7 +214,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         top["vetoed_by"] = "sensor_lowpass"
     ext = ext_model if named else None
     order = None
-    if named and len(ranking) > 1 and ranking[1].get("secondary"):
+    if pair_order == "effect" and named and len(ranking) > 1 and ranking[1].get("secondary"):
         # relabelling after the decision: each part's own effect in the pair fit
         order = compete.order_pair([top["cause"], ranking[1]["cause"]], compete.pair_part_effects(
             ev, top["key"] + ranking[1]["key"], ext_model["params"], _cause_of, spec))

@@ -83,3 +83,37 @@ def test_apply_order_swaps_ranks_and_restates_the_pair_against_the_new_first():
     assert [e["cause"] for e in ranking] == ["B", "A", "C"]
     assert ranking[1]["secondary"] and not ranking[0]["secondary"]
     assert np.isclose(ranking[1]["pair"]["delta_bic_over_top"], 130.0 - 75.0)
+
+
+def test_bad_partner_or_order_option_is_user_input(tmp_path):
+    import pytest
+
+    from flexland.errors import UserInputError
+    from flexland.validation.diagnose import diagnose
+    with pytest.raises(UserInputError, match="pair_order"):
+        diagnose(tmp_path, pair_order="size")
+    with pytest.raises(UserInputError, match="partners"):
+        diagnose(tmp_path, partners="some")
+
+
+def test_study_summary_counts_order_changes_and_undoes_them_exactly():
+    from benchmarks.diagnose_summary import clopper_pearson, summarise
+    lo, hi = clopper_pearson(1, 30)
+    assert 0.0008 < lo < 0.0009 and 0.17 < hi < 0.175  # exact binomial, 1 of 30
+    assert clopper_pearson(0, 30)[0] == 0.0
+
+    def row(name, exp, sec, named, rank2, by_bic=None):
+        order = ({"by_bic": by_bic, "order": [named, rank2], "swapped": True, "effects": {}}
+                 if by_bic else None)
+        return {"scenario": name, "expected": exp, "secondary": sec, "named": named, "rank2": rank2,
+                "named_secondary": rank2 if by_bic else None, "order": order, "gain": 0.9,
+                "wall_s": 1.0, "snr_weakest_run": 6.0, "form": "", "sizing": None}
+    rows = [row("a", "gas", "seal", "gas", "seal", by_bic=["seal", "gas"]),  # swap right
+            row("b", "ground", "seal", "seal", "ground", by_bic=["ground", "seal"]),  # swap wrong
+            row("c", "gas", None, "gas", "seal"), row("n", None, None, None, "gas"),
+            dict(row("x", "seal", "gas", None, None), not_sized=True)]
+    s = summarise(rows)
+    assert s["n_two"] == 2 and s["not_sized"] == ["x"] and s["n_null"] == 1
+    assert [c["right"] for c in s["order_changes"]] == [True, False]
+    assert s["top1_accuracy"] == 2 / 3 and s["secondary_second"] == 0.5
+    assert s["bic_order"]["top1_correct"] == 2 and s["bic_order"]["secondary_second_count"] == 1
