@@ -17,23 +17,27 @@ from __future__ import annotations
 
 import json
 import os
-import statistics
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 from benchmarks.figures import fig as _fig
+from benchmarks.diagnose_summary import (_figure, clopper_pearson, confusion, confusion_markdown,  # noqa: F401
+                                         order_changes, summarise)
 from flexland.validation.diagnose import diagnose
-from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, build, null_scenario,
-                                               single_cause, sized, two_effect_sized)
+from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, TWO_EFFECT_PAIRS, build,
+                                               null_scenario, single_cause, sized, two_effect_sized)
 
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
-STUDY_SINGLE_SEEDS = tuple(range(6))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(10))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS)
-STUDY_NULL_SEEDS = tuple(range(30))
+# session-5 study (fresh: scenario and campaign seeds disjoint from every earlier study;
+# session 4 used scenario seeds 0-5 / 0-9 / 0-29 and campaign seeds 1000+10s+i / 500+s / 700+s)
+STUDY_SINGLE_SEEDS = tuple(range(300, 306))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(300, 316))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(300, 330))
+SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 500, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
 
@@ -50,7 +54,7 @@ def _load() -> float:
 
 
 def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
-                 sizing: dict | None = None, workers: int = 2, partners: str = "top") -> dict:
+                 sizing: dict | None = None, workers: int = 2, partners: str = "all") -> dict:
     """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
     if sizing is None:
         d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
@@ -69,7 +73,13 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
                 "reason": "error", "wall_s": time.perf_counter() - t0, "load_avg_1min": _load()}
     wall = time.perf_counter() - t0
     rk = doc["ranking"]
-    return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
+    order = doc.get("order")
+    # the decision's top (by BIC), for recomputing the decision at other thresholds
+    dec = next((e for e in rk if e["cause"] == order["by_bic"][0]), rk[0]) if order else (rk[0] if rk else None)
+    return {"order": order, "partners": partners,
+            "decided": ({"cause": dec["cause"], "delta_bic": dec["delta_bic"], "score": dec["score"],
+                         "extended_score": dec.get("extended_score", dec["score"])} if dec else None),
+            "sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
             "form": scn.form, "snr_weakest_run": snr, "named": doc["cause"],
             "named_form": doc.get("form"), "named_secondary": doc.get("secondary"),
             "rank2": rk[1]["cause"] if len(rk) > 1 else None, "gain": doc["gain"],
@@ -107,7 +117,7 @@ def null_named(row, t_bic: float, t_gain: float, margin: float) -> bool:
     of its score."""
     if row.get("error"):
         return False
-    top = row["causes"][0]
+    top = row.get("decided") or row["causes"][0]
     ext_score = top.get("extended_score", top["score"])
     ext_dbic = row.get("extended_delta_bic") or top["delta_bic"]
     if not (top["delta_bic"] > t_bic and ext_score >= t_gain):
@@ -139,9 +149,10 @@ def _scenarios() -> list:
     draws (effect, nominal rig, sensors) are redrawn until the effect reaches MIN_SNR in the
     weakest run; two-effect campaigns size the secondary to [MIN_SNR, main SNR / DOMINANCE]
     (tests/support/diagnosis_scenarios.py)."""
-    single = [("single", c, s, 1000 + 10 * s + i) for s in STUDY_SINGLE_SEEDS for i, c in enumerate(CAUSE_IDS)]
-    two = [("two", None, s, 500 + s) for s in STUDY_TWO_SEEDS]
-    null = [("null", None, s, 700 + s) for s in STUDY_NULL_SEEDS]
+    single = [("single", c, s, SINGLE_CSEED + 10 * s + i) for s in STUDY_SINGLE_SEEDS
+              for i, c in enumerate(CAUSE_IDS)]
+    two = [("two", None, s, TWO_CSEED + s) for s in STUDY_TWO_SEEDS]
+    null = [("null", None, s, NULL_CSEED + s) for s in STUDY_NULL_SEEDS]
     # interleaved (effects and nulls alternate), so that a study cut short stays balanced
     out, groups = [], [single, null, two]
     while any(groups):
@@ -178,13 +189,43 @@ def make_scenario(spec):
 
 
 def study_task(spec, workers: int = 2) -> dict:
-    """One study campaign: size, build, diagnose (a process-pool task)."""
+    """One study campaign: size, build, diagnose (a process-pool task). A failure outside
+    diagnose (sizing, building) is a row with ``error`` too, not the end of the study."""
+    try:
+        return _study_task(spec, workers)
+    except Exception as exc:
+        import traceback
+        return dict(_spec_row(spec), named="error", error=f"{type(exc).__name__}: {exc}",
+                    traceback=traceback.format_exc())
+
+
+def _spec_row(spec) -> dict:
+    """A row of a study spec without a diagnosis (a failure, or an effect not sized)."""
+    kind, cause, s, seed = spec
+    main, sec = TWO_EFFECT_PAIRS[s % len(TWO_EFFECT_PAIRS)] if kind == "two" else (cause, None)
+    return {"scenario": (f"two_{main}+{sec}_s{s}" if kind == "two" else f"{kind}_{cause or ''}_s{s}"),
+            "seed": seed, "spec": list(spec), "expected": main, "secondary": sec, "truth": {}, "sizing": None,
+                "form": "", "snr_weakest_run": 0.0, "named": "error", "named_form": None,
+                "named_secondary": None, "rank2": None, "gain": 0.0, "top": None, "order": None,
+                "causes": [{"cause": "error", "delta_bic": 0.0, "score": 0.0, "extended_score": 0.0}],
+                "artefact": None, "separability": None, "reason": "error", "wall_s": 0.0,
+                "load_avg_1min": _load()}
+
+
+def _study_task(spec, workers: int) -> dict:
     t0 = time.perf_counter()
     scn, seed, sizing = make_scenario(spec)
+    if scn is None:  # no draw met the sizing rules: no campaign (reported, not diagnosed)
+        return dict(_spec_row(spec), named=None, not_sized=True, sizing=sizing,
+                    reason=f"not sized: no draw met the sizing rules in {sizing['draws']} draws",
+                    started_unix=time.time() - (time.perf_counter() - t0), finished_unix=time.time(),
+                    wall_s=time.perf_counter() - t0)
     if sizing is not None:
         sizing["sizing_wall_s"] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
-        return run_campaign(scn, seed, tmp, sizing=sizing, workers=workers)
+        row = run_campaign(scn, seed, tmp, sizing=sizing, workers=workers)
+    row["started_unix"], row["finished_unix"] = time.time() - (time.perf_counter() - t0), time.time()
+    return row
 
 
 def _log_row(r, log) -> None:
@@ -224,83 +265,6 @@ def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
     finally:
         pool.shutdown()
     return rows
-
-
-def confusion(rows) -> dict:
-    """{hidden cause: {named cause or 'null': count}} over the single-cause campaigns."""
-    table: dict = {}
-    for r in rows:
-        if r["expected"] and not r["secondary"]:
-            named = r["named"] or "null"
-            table.setdefault(r["expected"], {}).setdefault(named, 0)
-            table[r["expected"]][named] += 1
-    return table
-
-
-def confusion_markdown(table: dict) -> str:
-    cols = list(CAUSE_IDS) + ["null"]
-    lines = ["| hidden \\ named | " + " | ".join(cols) + " |", "|---" * (len(cols) + 1) + "|"]
-    for c in CAUSE_IDS:
-        row = table.get(c, {})
-        lines.append(f"| {c} | " + " | ".join(str(row.get(k, 0)) for k in cols) + " |")
-    return "\n".join(lines)
-
-
-def summarise(rows) -> dict:
-    effects = [r for r in rows if r["expected"]]
-    single = [r for r in effects if not r["secondary"]]
-    two = [r for r in effects if r["secondary"]]
-    nulls = [r for r in rows if not r["expected"]]
-    gains = [r["gain"] for r in effects if r["named"] == r["expected"]]
-    return {
-        "top1_accuracy": sum(r["named"] == r["expected"] for r in effects) / max(len(effects), 1),
-        "top1_single": sum(r["named"] == r["expected"] for r in single) / max(len(single), 1),
-        "null_false_positive_rate": sum(r["named"] is not None for r in nulls) / max(len(nulls), 1),
-        "median_gain": statistics.median(gains) if gains else 0.0,
-        "gains": sorted(gains),
-        "secondary_second": sum(r["rank2"] == r["secondary"] for r in two) / max(len(two), 1),
-        "secondary_named": sum(r.get("named_secondary") == r["secondary"] for r in two) / max(len(two), 1),
-        "top1_two_effect": sum(r["named"] == r["expected"] for r in two) / max(len(two), 1),
-        "sizing_draws": {"median": statistics.median([r["sizing"]["draws"] for r in effects if r.get("sizing")] or [0]),
-                         "max": max([r["sizing"]["draws"] for r in effects if r.get("sizing")] or [0]),
-                         "not_reached": [r["scenario"] for r in effects if r.get("sizing")
-                                         and r["snr_weakest_run"] < MIN_SNR]},
-        "min_snr": MIN_SNR, "dominance": DOMINANCE,
-        "n_effect": len(effects), "n_single": len(single), "n_two": len(two), "n_null": len(nulls),
-        "wall_s_median": statistics.median(r["wall_s"] for r in rows),
-        "wall_s_max": max(r["wall_s"] for r in rows),
-        "snr_weakest_min": min((r["snr_weakest_run"] for r in effects), default=0.0),
-        "confusion": confusion(rows),
-    }
-
-
-def _figure(rows, summ, path) -> None:
-    import matplotlib.pyplot as plt
-
-    fig_, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    eff = [r for r in rows if r["expected"]]
-    ok = [r for r in eff if r["named"] == r["expected"]]
-    bad = [r for r in eff if r["named"] != r["expected"]]
-    a.scatter([r["snr_weakest_run"] for r in ok], [r["gain"] for r in ok], label="named correctly")
-    a.scatter([r["snr_weakest_run"] for r in bad], [r["gain"] for r in bad], marker="x", label="missed")
-    a.set_xscale("log")
-    a.set_xlabel("effect RMS / noise sigma, weakest run")
-    a.set_ylabel("validate-error reduction")
-    a.legend()
-    a.set_title(f"top-1 {100 * summ['top1_accuracy']:.0f} %, median gain {summ['median_gain']:.2f}")
-    nulls = [r for r in rows if not r["expected"]]
-    b.scatter([r["causes"][0]["delta_bic"] for r in nulls], [r["causes"][0]["score"] for r in nulls],
-              label="null campaigns: best cause")
-    b.scatter([r["causes"][0]["delta_bic"] for r in eff], [r["causes"][0]["score"] for r in eff],
-              marker=".", label="effect campaigns: top cause")
-    b.set_xscale("symlog")
-    b.set_xlabel("dBIC vs baseline")
-    b.set_ylabel("score")
-    b.legend()
-    b.set_title(f"null false positives {100 * summ['null_false_positive_rate']:.0f} %")
-    fig_.tight_layout()
-    fig_.savefig(path, dpi=110)
-    plt.close(fig_)
 
 
 def _smoke_figs() -> list:
@@ -350,11 +314,17 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
     """diagnose_study.json and .png from the rows; the benchmark figures."""
     summ = summarise(rows)
     load0 = meta.get("load_avg_1min_at_start", float("nan"))
-    doc = {**meta, "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
+    doc = {**meta, "seeds": {"single_scenario": list(STUDY_SINGLE_SEEDS), "two_scenario": list(STUDY_TWO_SEEDS),
+                             "null_scenario": list(STUDY_NULL_SEEDS),
+                             "campaign": {"single": f"{SINGLE_CSEED} + 10 s + cause index",
+                                          "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
+                                          "redraws": "+ 100000 x attempt (sizing)"}},
+           "rule": "partners='all', pair order by each part's own effect (docs/diagnosis.md, session 5)",
+           "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}
     (out / "diagnose_study.json").write_text(json.dumps(doc, indent=2, default=str))
-    _figure(rows, summ, out / "diagnose_study.png")
+    _figure([r for r in rows if not r.get("not_sized")], summ, out / "diagnose_study.png")
     cm = confusion_markdown(summ["confusion"])
     return [
         fig("diagnose_top1_accuracy", summ["top1_accuracy"], "1",
@@ -416,8 +386,15 @@ if __name__ == "__main__":
         order = {spec: i for i, spec in enumerate(_scenarios())}
         rows.sort(key=lambda r: order.get(_spec_of(r), len(order)))
         t5 = json.loads((RESULTS / "diagnose" / "timing_5run.json").read_text())
-        figs = write_study(out, rows, {"command": "python -m benchmarks --only diagnose --out DIR (cut short; "
-                                                  "summarised by python -m benchmarks.bench_diagnose from-rows DIR)"},
+        meta = {"command": "python -m benchmarks --only diagnose --out DIR (cut short or run in parts; "
+                           "summarised by python -m benchmarks.bench_diagnose from-rows DIR)",
+                "rows_files": sorted(f.name for f in out.glob("diagnose_study_rows*.jsonl"))}
+        stamped = [r for r in rows if r.get("finished_unix")]
+        if stamped:  # first campaign start to last campaign end, from the rows' time stamps
+            meta["study_wall_s"] = max(r["finished_unix"] for r in stamped) - min(r["started_unix"] for r in stamped)
+            meta["study_span_utc"] = [time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(t)) for t in
+                                      (min(r["started_unix"] for r in stamped), max(r["finished_unix"] for r in stamped))]
+        figs = write_study(out, rows, meta,
                            t5["wall_5run_campaign_s"], t5["load_avg_1min_before"])
         for f in figs:
             f["benchmark"] = "bench_diagnose"
@@ -429,22 +406,29 @@ if __name__ == "__main__":
         specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
         n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
         study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
-    elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again, pair fits with all partners
-        want = set(sys.argv[2:])
-        path = RESULTS / "diagnose" / "whatif_partners_all.json"
+    elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again: [--partners top|all] NAMES
+        args = sys.argv[2:]
+        partners = "all"
+        if args[:1] == ["--partners"]:
+            partners, args = args[1], args[2:]
+        want = set(args)
+        path = RESULTS / "diagnose" / f"whatif_partners_{partners}.json"
         prev = json.loads(path.read_text())["rows"] if path.exists() else []
         rows = [r for r in prev if r["scenario"] not in want]  # earlier what-if rows are kept
         for spec in [_spec_of({"scenario": n}) for n in sorted(want)]:
             scn, seed, sizing = make_scenario(spec)
             if scn.name in want:
                 with tempfile.TemporaryDirectory() as tmp:
-                    rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners="all"))
+                    rows.append(run_campaign(scn, seed, tmp, sizing=sizing, partners=partners))
                 print(f"{scn.name}: named {rows[-1]['named']}, 2nd {rows[-1]['rank2']} (secondary "
                       f"{scn.secondary})", file=sys.stderr, flush=True)
         path.write_text(json.dumps(
-            {"command": "python -m benchmarks.bench_diagnose whatif-partners " + " ".join(sorted(r["scenario"] for r in rows)),
-             "what": "exploratory, not the pre-registered rule: study campaigns rediagnosed with two-cause "
-                     "fits of the top cause with every other candidate (diagnose(partners='all'))",
+            {"command": (f"python -m benchmarks.bench_diagnose whatif-partners --partners {partners} "
+                         + " ".join(sorted(r["scenario"] for r in rows))),
+             "what": (f"exploratory, not the committed study: study campaigns rediagnosed with diagnose(partners="
+                      f"'{partners}')" + (" (two-cause fits with every other candidate; session 4's study campaigns)"
+                                          if partners == "all" else " (the session-4 partner rule, with the "
+                                          "session-5 pair order rule; session 5's study campaigns)")),
              "rows": rows}, indent=2, default=str))
     elif sys.argv[1:2] == ["derive"]:  # re-derive from the committed null study
         path = RESULTS / "diagnose_null_calibration.json"
