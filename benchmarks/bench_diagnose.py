@@ -10,6 +10,9 @@ variants, a random sensor chain), never from the fit model.
   campaigns (nominal physics; gauge gain errors, unstated filters, wide trigger offsets);
   writes confusion matrix, null false-positive rate, gain distribution, secondary rank,
   wall time per campaign to ``DIR/diagnose_study.json`` and ``DIR/diagnose_study.png``.
+* ``python -m benchmarks.bench_diagnose secondary-calibration``: the threshold table of the
+  secondary gate (MIN_SECONDARY_GAIN) from the session-4/5 study rows
+  (:mod:`benchmarks.diagnose_secondary`).
 * ``python -m benchmarks.bench_diagnose timing``: the 5-run CLI-like diagnosis alone, with
   the machine load, to ``benchmarks/results/diagnose/timing_5run.json``.
 """
@@ -361,6 +364,9 @@ if __name__ == "__main__":
         res["thresholds"] = derive_thresholds(res)
         RESULTS.mkdir(parents=True, exist_ok=True)
         (RESULTS / "diagnose_null_calibration.json").write_text(json.dumps(res, indent=2, default=str))
+    elif sys.argv[1:2] == ["secondary-calibration"]:  # the secondary gate's threshold table
+        from benchmarks.diagnose_secondary import write
+        print(json.dumps(write()["table"], indent=1))
     elif sys.argv[1:2] == ["timing"]:  # the 5-run CLI-like timing alone, with the machine load
         load0 = _load()
         wall = _timing_5run()
