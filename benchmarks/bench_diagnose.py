@@ -35,11 +35,13 @@ from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, TW
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
-# session-5 study (fresh: scenario and campaign seeds disjoint from every earlier study;
-# session 4 used scenario seeds 0-5 / 0-9 / 0-29 and campaign seeds 1000+10s+i / 500+s / 700+s)
-STUDY_SINGLE_SEEDS = tuple(range(300, 306))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(300, 316))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(300, 330))
+# session-5b study (fresh: scenario and campaign seeds disjoint from every earlier study;
+# session 4 used scenario seeds 0-5 / 0-9 / 0-29 and campaign seeds 1000+10s+i / 500+s / 700+s,
+# session 5 scenario seeds 300-305 / 300-315 / 300-329 with the offsets below: 4000-4054 / 800-815 /
+# 2300-2329; the null calibration 100-129)
+STUDY_SINGLE_SEEDS = tuple(range(400, 406))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(400, 416))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(400, 430))
 SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 500, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
@@ -79,7 +81,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
     order = doc.get("order")
     # the decision's top (by BIC), for recomputing the decision at other thresholds
     dec = next((e for e in rk if e["cause"] == order["by_bic"][0]), rk[0]) if order else (rk[0] if rk else None)
-    return {"order": order, "partners": partners,
+    return {"order": order, "partners": partners, "secondary_gate": doc["decision"].get("secondary_gate"),
             "decided": ({"cause": dec["cause"], "delta_bic": dec["delta_bic"], "score": dec["score"],
                          "extended_score": dec.get("extended_score", dec["score"])} if dec else None),
             "sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
@@ -322,7 +324,8 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
                              "campaign": {"single": f"{SINGLE_CSEED} + 10 s + cause index",
                                           "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
                                           "redraws": "+ 100000 x attempt (sizing)"}},
-           "rule": "partners='all', pair order by each part's own effect (docs/diagnosis.md, session 5)",
+           "rule": "partners='all', pair order BIC, secondary gate MIN_SECONDARY_GAIN = 0.10 on the validate "
+                   "gain (docs/diagnosis.md, session 5b)",
            "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}

@@ -47,6 +47,9 @@ def markdown(doc: dict) -> str:
            f"{_pct(s['false_secondary_ci95'][1])}) | reported |",
            f"| pair order changed by the parts' own effects | {len(s['order_changes'])} of {s['n_ordered']} "
            f"ordered pairs ({sum(c['right'] for c in s['order_changes'])} to the hidden main cause) | |"]
+          + ([f"| pair partners dropped by the secondary gate | {len(s['gate_removals'])} "
+              f"({sum(c['right'] for c in s['gate_removals'])} not the hidden secondary) | |"]
+             if "gate_removals" in s else [])
           if "false_secondary" in s else []),
         f"| wall time per 3-run campaign (median / max) | {s['wall_s_median']:.0f} s / {s['wall_s_max']:.0f} s | |",
         f"| wall time, 5-run campaign as the CLI runs it (report, figures; no ISO) | "
@@ -80,6 +83,12 @@ def markdown(doc: dict) -> str:
                   + ", ".join(f"{k} {v:.1f}" for k, v in c["effects"].items()) + "); hidden main "
                   f"{c['expected']}" + (f", secondary {c['secondary']}" if c["secondary"] else "")
                   + (": right" if c["right"] else ": wrong") for c in s["order_changes"]]
+    if s.get("gate_removals"):
+        lines += ["", "Pair partner dropped by the secondary gate (dBIC > 10 over the top alone, validate gain "
+                  "raised by < MIN_SECONDARY_GAIN):", ""]
+        lines += [f"- {c['scenario']}: {c['partner']} (dBIC {c['delta_bic_over_top']:+.0f}, gain "
+                  f"{c['score_over_top']:+.3f}); hidden secondary {c['secondary']}"
+                  + (": right" if c["right"] else ": wrong") for c in s["gate_removals"]]
     if s.get("false_secondary"):
         lines += ["", "Secondary named in single-cause campaigns:", ""]
         lines += [f"- {r['scenario']}: {r['named']} + {r['named_secondary']}" for r in rows

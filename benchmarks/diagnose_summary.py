@@ -50,6 +50,20 @@ def order_changes(rows) -> list:
     return out
 
 
+def gate_removals(rows) -> list:
+    """Rows whose best pair passed the BIC test but failed the secondary gate on the validate
+    gain (session 5b): the partner dropped, and whether dropping it was right (it was not the
+    hidden secondary)."""
+    out = []
+    for r in rows:
+        g = r.get("secondary_gate")
+        if g and g.get("failed_on") == "validate_gain" and r.get("named") not in (None, "error"):
+            out.append({"scenario": r["scenario"], "partner": g["partner"],
+                        "score_over_top": g["score_over_top"], "delta_bic_over_top": g["delta_bic_over_top"],
+                        "secondary": r["secondary"], "right": g["partner"] != r["secondary"]})
+    return out
+
+
 def _bic_order(effects, two) -> dict:
     """The same rows named in the BIC order (the order rule undone: exact, the rule is a
     relabelling recorded in ``order.by_bic``): the rule's net effect, not another study."""
@@ -82,6 +96,7 @@ def summarise(rows) -> dict:
         "false_secondary_rate": len(false_sec) / max(len(single), 1),
         "false_secondary": false_sec, "false_secondary_ci95": clopper_pearson(len(false_sec), len(single)),
         "order_changes": order_changes(rows),
+        "gate_removals": gate_removals(rows),
         "n_ordered": sum(bool(r.get("order")) for r in rows),
         "not_sized": not_sized, "errors": [r["scenario"] for r in rows if r.get("error")],
         "bic_order": _bic_order(effects, two),

@@ -35,26 +35,39 @@ def choose_forms(fits: list) -> list:
     return out
 
 
-def rank_secondary(ranking: list, pairs: list, min_delta_bic: float) -> None:
+def rank_secondary(ranking: list, pairs: list, min_delta_bic: float, min_gain: float | None = None) -> dict | None:
     """Rank the secondary cause from the two-cause fits of the top cause: the partner whose
-    pair lowers the BIC of the top cause alone the most, if by more than ``min_delta_bic``,
-    moves to rank 2 (``secondary``: true). Every partner gets its pair figures."""
+    pair lowers the BIC of the top cause alone the most, if by more than ``min_delta_bic``
+    and (``min_gain`` given) if its pair raises the score (validate gain) of the top cause
+    alone by at least ``min_gain``, moves to rank 2 (``secondary``: true). Every partner gets
+    its pair figures. Returns the gate's record for the best partner (None without pairs)."""
     top = ranking[0]
-    best, best_gain = None, -np.inf
+    best, best_gain, best_pair = None, -np.inf, None
     for p in pairs:
         partner = p["cause"].split("+", 1)[1]
         gain = top["bic"] - p["bic"]
         p["delta_bic_over_top"] = float(gain)
+        p["score_over_top"] = float(p.get("score", np.nan) - top.get("score", np.nan))
         for e in ranking:
             if e["cause"] == partner:
-                e["pair"] = {"delta_bic_over_top": float(gain), "validate_error": p["validate_error"],
+                e["pair"] = {"delta_bic_over_top": float(gain), "score_over_top": p["score_over_top"],
+                             "validate_error": p["validate_error"],
                              "calibrate_error": p["calibrate_error"], "params": p["params"]}
                 if gain > best_gain:
-                    best, best_gain = e, gain
-    if best is not None and best_gain > min_delta_bic:
+                    best, best_gain, best_pair = e, gain, p
+    if best is None:
+        return None
+    bic_ok = bool(best_gain > min_delta_bic)
+    gain_ok = bool(min_gain is None or best_pair["score_over_top"] >= min_gain)
+    gate = {"partner": best["cause"], "delta_bic_over_top": float(best_gain),
+            "score_over_top": best_pair["score_over_top"], "min_delta_bic": min_delta_bic,
+            "min_secondary_gain": min_gain, "passed": bic_ok and gain_ok,
+            "failed_on": None if bic_ok and gain_ok else ("delta_bic" if not bic_ok else "validate_gain")}
+    if gate["passed"]:
         ranking.remove(best)
         best["secondary"] = True
         ranking.insert(1, best)
+    return gate
 
 
 def separability(ev, ranking: list, spec, cause_of, threshold: float) -> dict | None:

@@ -43,6 +43,12 @@ THRESHOLDS_FROM = ("null study benchmarks/results/diagnose_null_calibration.json
 N_COMBO_PARTNERS = 2  # two-cause fits of the top cause with the next candidates
 COMBO_MAX_NFEV = 10  # pair fits start at the single-cause optima
 SEPARABLE_DELTA_BIC = 10.0  # causes closer than this in dBIC are not separated by the runs
+MIN_SECONDARY_GAIN = 0.10  # a secondary's pair must raise the top cause's validate gain by this
+SECONDARY_GAIN_FROM = ("secondary calibration benchmarks/results/diagnose/secondary_calibration.json "
+                       "(python -m benchmarks.bench_diagnose secondary-calibration): over the 60 "
+                       "single-cause campaigns of the session-4/5 studies 2/60 spurious secondaries reach "
+                       "it (largest 0.114); all 14 correct secondaries of the two-effect campaigns pass "
+                       "(smallest 0.133); docs/diagnosis.md, rule change for session 5b")
 
 
 def _progress(msg: str, quiet: bool) -> None:
@@ -99,16 +105,18 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
              report: bool = True, iso: bool = False, partners: str = "all",
-             pair_order: str = "effect") -> dict:
+             pair_order: str = "bic") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
     ``partners``: the two-cause fits pair the top cause with every other same-model
     candidate (``"all"``, the session-5 rule: finds a secondary that the main effect masks
     in the single fits) or with the next N_COMBO_PARTNERS candidates of positive dBIC
-    (``"top"``, the session-4 rule). A supported pair is then named in the order of each
-    part's own effect (:func:`compete.order_pair`), after the naming decision
-    (``pair_order="effect"``, the session-5 rule) or kept in the BIC order (``"bic"``)."""
+    (``"top"``, the session-4 rule). The best pair names a secondary when it beats the top
+    cause alone by ``MIN_DELTA_BIC`` and raises its validate gain by ``MIN_SECONDARY_GAIN``
+    (session 5b). A supported pair is named in the BIC order (``pair_order="bic"``, the
+    session-5b default) or in the order of each part's own effect (:func:`compete.order_pair`,
+    ``"effect"``, the session-5 rule, failed on its study: 2 right, 4 wrong)."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
@@ -195,14 +203,10 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
             _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
-            compete.rank_secondary(ranking, pairs, MIN_DELTA_BIC)
     finally:
         if pool is not None:
             pool.shutdown()
-    # the extended model: the top cause, or its pair when a secondary cause is supported
-    ext_model = top
-    if top and len(ranking) > 1 and ranking[1].get("secondary"):
-        ext_model = next(p for p in pairs if p["cause"] == top["cause"] + "+" + ranking[1]["cause"])
+    secondary_gate, ext_model = secondary_decision(ranking, pairs)
     if top:
         top["extended_score"] = ext_model["score"]
         top["eligible"] = bool(top["delta_bic"] > MIN_DELTA_BIC and ext_model["score"] >= MIN_GAIN)
@@ -249,10 +253,12 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                            "estimated from the pre-touchdown samples); gain_raw: of the plain NRMSE",
         "decision": {"min_delta_bic": MIN_DELTA_BIC, "min_gain": MIN_GAIN,
                      "artefact_margin": ARTEFACT_MARGIN, "thresholds_from": THRESHOLDS_FROM,
+                     "min_secondary_gain": MIN_SECONDARY_GAIN, "secondary_gain_from": SECONDARY_GAIN_FROM,
+                     "secondary_gate": secondary_gate, "pair_order": pair_order,
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
-                     "reason": _reason(top, named, art) + _order_note(order)},
+                     "reason": _reason(top, named, art) + _order_note(order) + _gate_note(secondary_gate, named)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains, "noise": ev.noise_estimates(),
                      "note": "touchdown instant in data time per run, gauge gain per channel "
@@ -275,6 +281,19 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             doc["metrics"] = write_report(out, camp, ev, doc, base, base_val, iso=iso)
         write_json(out / "diagnosis.json", doc)
     return doc
+
+
+def secondary_decision(ranking: list, pairs) -> tuple:
+    """(secondary gate record or None, extended model) from the ranked single fits and the
+    pair fits of the top cause: the best pair by BIC names its partner secondary (rank 2) only
+    when it beats the top cause alone by MIN_DELTA_BIC and raises its validate gain by
+    MIN_SECONDARY_GAIN; the extended model is then that pair, else the top cause alone."""
+    top = ranking[0] if ranking else None
+    gate = compete.rank_secondary(ranking, pairs, MIN_DELTA_BIC, MIN_SECONDARY_GAIN) if top and pairs else None
+    ext = top
+    if top and len(ranking) > 1 and ranking[1].get("secondary"):
+        ext = next(p for p in pairs if p["cause"] == top["cause"] + "+" + ranking[1]["cause"])
+    return gate, ext
 
 
 def _log_fit(r: dict, quiet: bool) -> None:
@@ -321,6 +340,13 @@ def _score_artefact(a, n, n_eff, sigma2, bic0, aic0, base, base_val) -> dict | N
     return dict(a, delta_bic=float(bic0 - bic), delta_aic=float(aic0 - aic),
                 score=float(1.0 - new_x / old_x) if old_x > 0 else 0.0,
                 score_raw=float(1.0 - new / old) if old > 0 else 0.0)
+
+
+def _gate_note(gate, named: bool) -> str:
+    if not (named and gate) or gate["failed_on"] != "validate_gain":
+        return ""
+    return (f"; no secondary: the pair with {gate['partner']} (dBIC {gate['delta_bic_over_top']:+.0f} over the top "
+            f"cause alone) raises the validate gain by {gate['score_over_top']:+.3f} < {MIN_SECONDARY_GAIN:g}")
 
 
 def _order_note(order) -> str:

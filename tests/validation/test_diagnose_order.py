@@ -117,3 +117,49 @@ def test_study_summary_counts_order_changes_and_undoes_them_exactly():
     assert [c["right"] for c in s["order_changes"]] == [True, False]
     assert s["top1_accuracy"] == 2 / 3 and s["secondary_second"] == 0.5
     assert s["bic_order"]["top1_correct"] == 2 and s["bic_order"]["secondary_second_count"] == 1
+
+
+def _ranked(top_score=0.70):
+    """Ranked single fits (top A) and pair fits of A with B and C (pair BIC = BIC of A - gain)."""
+    a = {"cause": "A", "bic": 100.0, "delta_bic": 200.0, "score": top_score}
+    b = {"cause": "B", "bic": 180.0, "delta_bic": 120.0, "score": 0.30}
+    c = {"cause": "C", "bic": 190.0, "delta_bic": 110.0, "score": 0.20}
+
+    def pair(partner, dbic_over_top, score):
+        return {"cause": "A+" + partner, "bic": 100.0 - dbic_over_top, "delta_bic": 200.0 + dbic_over_top,
+                "score": score, "validate_error": 0.1, "calibrate_error": 0.1, "params": {}}
+    return [a, b, c], pair
+
+
+def test_secondary_gate_drops_a_pair_that_fits_better_but_does_not_predict_better():
+    from flexland.validation import diagnose as dg
+    assert dg.MIN_SECONDARY_GAIN == 0.10 and "secondary_calibration.json" in dg.SECONDARY_GAIN_FROM
+    # C's pair is best by BIC (+40 > 10) but lifts the validate gain by 0.05 only: no secondary,
+    # ranks unchanged, the extended model is the top cause alone
+    ranking, pair = _ranked()
+    pairs = [pair("B", 15.0, 0.95), pair("C", 40.0, 0.75)]
+    gate, ext = dg.secondary_decision(ranking, pairs)
+    assert [e["cause"] for e in ranking] == ["A", "B", "C"] and not any(e.get("secondary") for e in ranking)
+    assert ext is ranking[0] and gate["partner"] == "C" and not gate["passed"]
+    assert gate["failed_on"] == "validate_gain" and np.isclose(gate["score_over_top"], 0.05)
+    # the same best pair lifting the gain by 0.15: C is the secondary, the pair the extended model
+    ranking, pair = _ranked()
+    pairs = [pair("B", 15.0, 0.95), pair("C", 40.0, 0.85)]
+    gate, ext = dg.secondary_decision(ranking, pairs)
+    assert [e["cause"] for e in ranking] == ["A", "C", "B"] and ranking[1]["secondary"]
+    assert gate["passed"] and ext["cause"] == "A+C"
+    # the BIC test still applies: +8 over the top alone is no secondary whatever the gain
+    ranking, pair = _ranked()
+    gate, ext = dg.secondary_decision(ranking, [pair("B", 8.0, 0.99)])
+    assert gate["failed_on"] == "delta_bic" and ext is ranking[0] and not ranking[1].get("secondary")
+    # no pair fits: no gate, the top alone
+    ranking, _ = _ranked()
+    assert dg.secondary_decision(ranking, None) == (None, ranking[0])
+
+
+def test_pair_order_default_is_bic():
+    import inspect
+
+    from flexland.validation.diagnose import diagnose
+    assert inspect.signature(diagnose).parameters["pair_order"].default == "bic"
+    assert inspect.signature(diagnose).parameters["partners"].default == "all"
