@@ -45,8 +45,9 @@ def markdown(doc: dict) -> str:
         *([f"| false secondary (a secondary named in a single-cause campaign) | {_pct(s['false_secondary_rate'])} "
            f"({len(s['false_secondary'])}/{s['n_single']}; 95 % interval {_pct(s['false_secondary_ci95'][0])}–"
            f"{_pct(s['false_secondary_ci95'][1])}) | reported |",
-           f"| pair order changed by the parts' own effects | {len(s['order_changes'])} of {s['n_ordered']} "
-           f"ordered pairs ({sum(c['right'] for c in s['order_changes'])} to the hidden main cause) | |"]
+           *([f"| pair order changed by the parts' own effects | {len(s['order_changes'])} of {s['n_ordered']} "
+              f"ordered pairs ({sum(c['right'] for c in s['order_changes'])} to the hidden main cause) | |"]
+             if s.get("n_ordered") else [])]
           + ([f"| pair partners dropped by the secondary gate | {len(s['gate_removals'])} "
               f"({sum(c['right'] for c in s['gate_removals'])} not the hidden secondary) | |"]
              if "gate_removals" in s else [])
