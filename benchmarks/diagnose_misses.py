@@ -5,7 +5,8 @@ truth-equivalent fit-model parameters and with fits from other start points:
 
 * s315 (structure 13.2 sigma main + seal): the leg-mode fit reached dBIC 7 only;
 * s303 (orifice 9.8 sigma main + gas): the orifice fit worsens the validate error (score -0.47);
-* s306 (gas 16.9 sigma main + orifice 9.3 sigma): the gas cause paired with ground compliance.
+* s306 (gas 16.9 sigma main + orifice 9.3 sigma): the gas cause paired with ground compliance;
+* s407 of the session-5b study (orifice 11.2 sigma + gas): the s303 pattern again.
 
 ``python -m benchmarks.diagnose_misses [s303 s306 s315]`` writes
 ``benchmarks/results/diagnose/misses_session5a.json``.
@@ -28,7 +29,8 @@ from flexland.validation.causes import cause_from_key
 from flexland.validation.diagnose import diagnose, signature_features
 from tests.support.diagnosis_scenarios import build
 
-SPECS = {"s303": ("two", None, 303, 803), "s306": ("two", None, 306, 806), "s315": ("two", None, 315, 815)}
+SPECS = {"s303": ("two", None, 303, 803), "s306": ("two", None, 306, 806), "s315": ("two", None, 315, 815),
+         "s407": ("two", None, 407, 907)}  # s407: the session-5b study's miss of the s303 kind
 
 
 def _key(doc, cause):
@@ -84,6 +86,7 @@ def _refit(ev, feats, system, key, starts, max_nfev, label, doc, base_val):
 
 def _summary(doc) -> dict:
     return {"named": doc["cause"], "secondary": doc["secondary"], "reason": doc["decision"]["reason"],
+            "n_residuals": doc["decision"]["n_residuals"], "n_effective": doc["decision"]["n_effective"],
             "signatures": doc["signatures"],
             "ranking": [{k: e.get(k) for k in ("cause", "form", "delta_bic", "score", "params", "unit_params",
                                                 "at_bound", "calibrate_error", "validate_error", "n_evaluations")}
@@ -132,7 +135,22 @@ def probe_campaign(name: str, spec, tmp) -> dict:
         pv = dict(tv, **seal["params"])
         out["probes"].append(_probe(ev, doc, base, base_val, system, pk, pv,
                                     "structure (truth-equivalent) + seal (its single fit)"))
-    if name == "s303":
+        # the pair fit diagnose runs starts at the two single optima: does that start simulate?
+        st = by["structural_flexibility"]
+        cp = cause_from_key(pk, system)
+        start = dict(st["params"], **seal["params"])
+        out["pair_start_at_single_optima"] = {
+            "values": start, "failed": bool(ev.evaluate(cp, start, "calibrate").failed),
+            "failed_by_modal_mass_kg": {str(m): bool(ev.evaluate(cp, dict(start, **{"structure.modal_mass_kg": m}),
+                                                                 "calibrate").failed) for m in (15.0, 30.0)},
+            "failed_by_seal_n": {str(f): bool(ev.evaluate(cp, dict(start, **{"buffer.seal_friction_n": f}),
+                                                          "calibrate").failed) for f in (1000.0, 2000.0)}}
+        u = [[p.unit_of(min(max(pv[p.name], p.lo), p.hi)) for p in cp.params]]
+        out["probes"].append(_refit(ev, feats, system, pk, u, 20,
+                                    "structure + seal refit from (truth-equivalent mode, seal single fit)", doc, base_val))
+        gp = next(p for p in doc["pairs"] if p["cause"] == "seal_friction+ground_compliance")
+        out["pair_seal_ground"] = {"delta_bic": gp["delta_bic"], "score": gp["score"], "params": gp["params"]}
+    if name in ("s303", "s407"):
         ok = _key(doc, "orifice_damping")
         s_true = 1.0 / (0.5 * (t["cd_scale_compression"] + t["cd_scale_extension"])) ** 2
         out["truth_equivalent"] = {"orifice_force_scale": s_true, "buffer.polytropic_exponent": t["gas_exponent"],
