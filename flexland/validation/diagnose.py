@@ -13,6 +13,9 @@
    and when it beats the sensor-artefact hypothesis (:mod:`flexland.validation.artefacts`,
    unknown per-channel low-pass) by dBIC and by ``ARTEFACT_MARGIN`` in score; otherwise
    ``cause: null`` (what is left is noise or a sensor artefact).
+4. Secondary cause: two-cause fits of the top cause; the best pair names its partner only
+   when it beats the top cause alone by ``MIN_DELTA_BIC`` and raises its validate gain by
+   ``MIN_SECONDARY_GAIN`` (:func:`secondary_decision`); the pair is then the extended model.
 """
 from __future__ import annotations
 

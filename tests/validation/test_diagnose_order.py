@@ -163,3 +163,17 @@ def test_pair_order_default_is_bic():
     from flexland.validation.diagnose import diagnose
     assert inspect.signature(diagnose).parameters["pair_order"].default == "bic"
     assert inspect.signature(diagnose).parameters["partners"].default == "all"
+
+
+def test_secondary_gate_constant_matches_its_calibration_rows():
+    """MIN_SECONDARY_GAIN against the committed session-4/5 rows it was derived from
+    (benchmarks/diagnose_secondary.py): 2 of 60 spurious secondaries reach it, every correct
+    secondary passes."""
+    from benchmarks.diagnose_secondary import secondary_calibration, table
+    from flexland.validation.diagnose import MIN_SECONDARY_GAIN
+    doc = secondary_calibration()
+    row = table(doc["rows"], doc["n_single_cause_campaigns"], (MIN_SECONDARY_GAIN,))[0]
+    assert doc["n_single_cause_campaigns"] == 60 and row["false_secondary"] == 2
+    assert row["correct_secondary_kept"] == row["n_correct_secondary"] == 14
+    no_gate = table(doc["rows"], 60, (None,))[0]
+    assert no_gate["false_secondary"] == 30
