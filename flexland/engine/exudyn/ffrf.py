@@ -377,3 +377,44 @@ def configure_implicit_solver(settings, *, end_time_s: float, step_size_s: float
     settings.solution.file.write = bool(write_solution)
     settings.solution.sensors.writePeriod = float(sensors_every_s if sensors_every_s else step_size_s)
     settings.linearSolver.solverType = exu.LinearSolverType.EXUdense
+
+
+def add_axial_stiffening(mbs, handle: FlexibleBodyHandle, unit_geometric_stiffness: np.ndarray,
+                         axial_force_row: np.ndarray, axial_stiffness_n_m: float) -> int:
+    """Axial-force (stress-stiffening) terms of a beam-like FFRF body: the mean axial Green
+    strain of the centre line, so that the bending response no longer depends on where the
+    floating frame sits.
+
+    Linear modes give the axial force r q (``axial_force_row``, tension positive: E A times
+    the frame-relative axial slope) and miss the centre line's lateral slopes. With the
+    unit-tension geometric stiffness K_G (:func:`ffrf_invariants.axial_geometric_stiffness`,
+    int v'^2 ds = q^T K_G q) and k_a = E A / L (``axial_stiffness_n_m``) the axial force is
+    N = r q + k_a q^T K_G q / 2 and the strain energy gains
+    U_G = (r q) q^T K_G q / 2 + k_a (q^T K_G q)^2 / 8 (bounded; exact to second order in the
+    slopes for a uniform axial force), i.e. the generalized force f = -N K_G q - (q^T K_G q) r / 2
+    on the modal coordinates (an ``ObjectGenericODE2`` on the modal node, Python user
+    function). :func:`axial_stiffening_energy` gives U_G for energy balances."""
+    kg = np.ascontiguousarray(unit_geometric_stiffness, dtype=float)
+    r = np.ascontiguousarray(axial_force_row, dtype=float)
+    k_a = float(axial_stiffness_n_m)
+    n = handle.n_modes
+    if kg.shape != (n, n) or r.shape != (n,):
+        raise ValueError(f"expected K_G ({n}, {n}) and r ({n},), got {kg.shape} and {r.shape}")
+
+    def force(mbs_, t, item, q, q_t):
+        q = np.asarray(q)
+        kq = kg @ q
+        g = q @ kq
+        return -(r @ q + 0.5 * k_a * g) * kq - 0.5 * g * r
+
+    return mbs.AddObject(eii.ObjectGenericODE2(
+        nodeNumbers=[handle.modal_node], massMatrix=np.zeros((n, n)), forceUserFunction=force,
+        visualization=eii.VObjectGenericODE2(show=False)))
+
+
+def axial_stiffening_energy(q: np.ndarray, unit_geometric_stiffness: np.ndarray, axial_force_row: np.ndarray,
+                            axial_stiffness_n_m: float) -> np.ndarray:
+    """U_G of :func:`add_axial_stiffening` per sample (q: (k, m) or (m,))."""
+    q = np.atleast_2d(q)
+    g = np.einsum("ki,ij,kj->k", q, unit_geometric_stiffness, q)
+    return 0.5 * (q @ axial_force_row) * g + 0.125 * float(axial_stiffness_n_m) * g**2

@@ -250,3 +250,41 @@ def with_frame_payload(inv: FFRFInvariants, mass_kg: float, point_m, inertia_kg_
     com = (inv.mass_kg * inv.center_of_mass_m + mass_kg * p) / m_new
     inertia = inv.inertia_ref_kg_m2 + mass_kg * (p @ p * np.eye(3) - np.outer(p, p)) + J
     return replace(inv, mass_kg=m_new, center_of_mass_m=com, inertia_ref_kg_m2=inertia)
+
+
+def axial_geometric_stiffness(nodes_m: np.ndarray, psi: np.ndarray, point_a_m, point_b_m,
+                              n_slices: int = 40) -> np.ndarray:
+    """Unit-tension geometric stiffness of a beam-like part in its reduced basis (frame-relative):
+    K_G = int_0^L (v_1'^T v_1' + v_2'^T v_2') ds, so that an axial force N (tension positive)
+    adds the energy N/2 q^T K_G q (the second-order 'P-delta' work that linear FFRF modes lack).
+    v_1, v_2 (n_slices, m): lateral displacements of the centre line per mode, each the mean
+    lateral displacement of the FE nodes in one of ``n_slices`` equal slices of the axis (empty ones dropped) from
+    ``point_a_m`` to ``point_b_m`` (part frame); slopes by central differences, trapezoidal rule.
+    Beam theory (Euler-Bernoulli centre line); torsion/Wagner terms are not included."""
+    a, b = np.asarray(point_a_m, float), np.asarray(point_b_m, float)
+    length = float(np.linalg.norm(b - a))
+    e = (b - a) / length
+    e1 = np.cross(e, [1.0, 0.0, 0.0] if abs(e[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(e, e1)
+    s = (np.asarray(nodes_m, float) - a) @ e
+    edges = np.linspace(s.min(), s.max(), n_slices + 1)
+    which = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n_slices - 1)
+    counts = np.bincount(which, minlength=n_slices)
+    used = np.flatnonzero(counts)  # a coarse mesh may leave slices empty: drop them
+    if used.size < 3:
+        raise ValueError(f"axial_geometric_stiffness: nodes in {used.size} of {n_slices} axial slices, need >= 3")
+    which = np.searchsorted(used, which)
+    counts, n_slices = counts[used], used.size
+    m = psi.shape[1]
+    U = psi.reshape(-1, 3, m)
+    centres = np.bincount(which, weights=s, minlength=n_slices) / counts
+    K = np.zeros((m, m))
+    w = np.gradient(centres)  # trapezoid weights on the (non-uniform) slice centres
+    w[0], w[-1] = 0.5 * (centres[1] - centres[0]), 0.5 * (centres[-1] - centres[-2])
+    for d in (e1, e2):
+        lat = np.einsum("nim,i->nm", U, d)
+        v = np.stack([np.bincount(which, weights=lat[:, j], minlength=n_slices) for j in range(m)], axis=1) / counts[:, None]
+        dv = np.gradient(v, centres, axis=0)
+        K += dv.T @ (w[:, None] * dv)
+    return 0.5 * (K + K.T)

@@ -29,8 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body, recentred_body
-from flexland.engine.exudyn.ffrf_invariants import skew_stack
+from flexland.engine.exudyn.ffrf import (add_axial_stiffening, add_flexible_body, axial_stiffening_energy,
+                                        prepare_flexible_body, recentred_body)
+from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, skew_stack
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
@@ -39,7 +40,7 @@ from flexland.fem.part import load_part
 from flexland.physics.modal_damping import damping_ratios, free_free_frequencies_hz
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-PREPARED_VERSION = 3  # bump when the prepared-body content changes
+PREPARED_VERSION = 5  # bump when the prepared-body content changes
 
 
 def _part_path(case, key: str) -> Path:
@@ -111,6 +112,10 @@ def _build_leg(case, key: str, length_m: float, part) -> dict:
             "prepared": prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
                                               interface_names=["end_a", "end_b"]),
             "energy_operator": energy_operator, "damping": damping,
+            "geometric_stiffness": axial_geometric_stiffness(
+                body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m,
+                body.interface("end_b").reference_point_m),
+            "axial_stiffness_n_m": section_ea(part, lg.flexible_stiffness_scale) / float(length_m),
             "end_a_m": body.interface("end_a").reference_point_m,
             "end_b_m": body.interface("end_b").reference_point_m}
     return data
@@ -157,6 +162,11 @@ def axial_gauge_row(body, part, stiffness_scale: float = 1.0,
     sel = np.flatnonzero(np.abs(nodes[:, 2] - zc) < half_width_m)
     x, y, z = nodes[sel, 0], nodes[sel, 1], nodes[sel, 2] - zc
     fit = np.linalg.pinv(np.column_stack([np.ones_like(z), z, x, y, x * z, y * z]))
+    return section_ea(part, stiffness_scale) * (fit[1] @ body.mode_basis[3 * sel + 2, :])
+
+
+def section_ea(part, stiffness_scale: float = 1.0) -> float:
+    """E A of a tube or box-beam part (modulus scaled)."""
     if part.shape == "tube":
         ri = part.outer_radius_m - (part.wall_thickness_m or part.outer_radius_m)
         area = np.pi * (part.outer_radius_m**2 - ri**2)
@@ -164,8 +174,7 @@ def axial_gauge_row(body, part, stiffness_scale: float = 1.0,
         t = part.wall_thickness_m
         inner = (part.width_m - 2 * t) * (part.height_m - 2 * t) if t else 0.0
         area = part.width_m * part.height_m - inner
-    modulus = part.material.youngs_modulus_pa * stiffness_scale
-    return modulus * area * (fit[1] @ body.mode_basis[3 * sel + 2, :])
+    return float(part.material.youngs_modulus_pa * stiffness_scale * area)
 
 
 @dataclasses.dataclass
@@ -185,6 +194,11 @@ class FlexibleLegFactory:
     # rigid marker, without its rotation and rotation Jacobian. Class attribute (A/B runs)
     position_markers_for_forces = True
     rotation_parameters = "euler_parameters"  # frame-node rotation coordinates (ffrf._NODE_TYPES)
+    # issue ffrfconv: the axial-force (stress-stiffening) term of each leg part. The aux beam is a
+    # tie at 80-90 kN, beyond 3 EI/L^2 (51 / 73 kN): without the term the linear FFRF bending
+    # response is frame-dependent (peaks 15 % apart for the two frame placements) and singular
+    # near 3 EI/L^2 (benchmarks/results/2026-12-15-ffrfconv). Class attribute: A/B runs only.
+    axial_stiffening = True
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -206,6 +220,8 @@ class FlexibleLegFactory:
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name,
                               rotation_parameters=self.rotation_parameters)
+        if self.axial_stiffening:
+            add_axial_stiffening(mbs, h, data["geometric_stiffness"], data["gauge_row"], data["axial_stiffness_n_m"])
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         if self.position_markers_for_forces:  # same point and weights, no marker rotation
@@ -213,6 +229,8 @@ class FlexibleLegFactory:
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
                     extra={"handle": h, "energy_operator": data["energy_operator"],
+                           "geometric_stiffness": data["geometric_stiffness"] if self.axial_stiffening else None,
+                           "axial_stiffness_n_m": data["axial_stiffness_n_m"],
                            "gauge_row": data["gauge_row"], "damping": data["damping"],
                            "part_key": key, "length_m": leg_len})
 
@@ -245,6 +263,9 @@ def flexible_part_energies(part: Part, pos, vel, rot, omega, q, q_t, g_m_s2: flo
     com_local = inv.center_of_mass_m[None, :] + q @ inv.mPhitTPsi.T / inv.mass_kg
     com_z = pos[:, 2] + np.einsum("kj,kj->k", a[:, 2, :], com_local)
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
+    kg = part.extra.get("geometric_stiffness")
+    if kg is not None:  # axial-force term U_G (ffrf.add_axial_stiffening)
+        strain = strain + axial_stiffening_energy(q, kg, part.extra["gauge_row"], part.extra["axial_stiffness_n_m"])
     d = h.prepared.damping_reduced
     damping_power = (np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None
                      else np.zeros(len(q)))
