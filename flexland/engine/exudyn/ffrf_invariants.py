@@ -288,3 +288,29 @@ def axial_geometric_stiffness(nodes_m: np.ndarray, psi: np.ndarray, point_a_m, p
         dv = np.gradient(v, centres, axis=0)
         K += dv.T @ (w[:, None] * dv)
     return 0.5 * (K + K.T)
+
+
+def free_free_damping_matrix(mass_full: np.ndarray, stiffness_reduced: np.ndarray, damping_ratio,
+                             n_rigid: int = 6) -> np.ndarray:
+    """Modal damping of a floating-frame body applied to its FREE-FREE elastic modes (as Adams
+    damps an MNF's modes), as an m x m matrix on the modal velocities.
+
+    ``mass_full``: mass matrix over [frame translation, frame rotation, modal coordinates]
+    (6 + m); ``stiffness_reduced``: m x m; ``damping_ratio``: scalar or one per elastic
+    free-free mode, ascending. With x_k the mass-normalised elastic free-free eigenvectors
+    (omega_k), the modal velocity eta_k = x_k^T M c only involves the modal part of c (the
+    rigid rows of M x_k vanish for omega_k > 0), so D = sum_k 2 zeta_k omega_k g_k g_k^T with
+    g_k = (M x_k)[6:]. Unlike :func:`modal_damping_matrix` (frame-fixed modes, i.e. the body
+    clamped at its frame interface), this dissipation does not depend on which interface
+    carries the floating frame."""
+    m = stiffness_reduced.shape[0]
+    M = 0.5 * (mass_full + mass_full.T)
+    k = np.zeros((n_rigid + m, n_rigid + m))
+    k[n_rigid:, n_rigid:] = 0.5 * (stiffness_reduced + stiffness_reduced.T)
+    lam, x = sla.eigh(k, M)
+    lam, x = lam[n_rigid:], x[:, n_rigid:]
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
+    g = (M @ x)[n_rigid:]
+    D = g @ np.diag(2.0 * zeta * omega) @ g.T
+    return 0.5 * (D + D.T)

@@ -31,7 +31,7 @@ import numpy as np
 
 from flexland.engine.exudyn.ffrf import (add_axial_stiffening, add_flexible_body, axial_stiffening_energy,
                                         prepare_flexible_body, recentred_body)
-from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, skew_stack
+from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, free_free_damping_matrix, skew_stack
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
@@ -40,7 +40,12 @@ from flexland.fem.part import load_part
 from flexland.physics.modal_damping import damping_ratios, free_free_frequencies_hz
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-PREPARED_VERSION = 5  # bump when the prepared-body content changes
+PREPARED_VERSION = 6  # bump when the prepared-body content changes
+# issue ffrfconv: the scheme's ratios damp the part's free-free elastic modes (Adams damps an MNF's
+# modes), not its frame-fixed ones (the part clamped at the frame interface): the dissipation
+# then does not depend on where the frame sits. False: the frame-fixed matrix (A/B runs; it is
+# part of the prepared-body cache tag).
+FREE_FREE_DAMPING = True
 
 
 def _part_path(case, key: str) -> Path:
@@ -95,7 +100,7 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
     part = leg_part(case, key, length_m)
     tag = json.dumps({"cb": cache_key(part, n_red, 0), "n": int(lg.n_modes),
                       "scale": float(lg.flexible_stiffness_scale), "zeta": float(lg.damping_ratio),
-                      "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios),
+                      "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios), "ffd": FREE_FREE_DAMPING,
                       "v": PREPARED_VERSION}, sort_keys=True)
     return cached_by_tag(part.name, tag, lambda: _build_leg(case, key, length_m, part))
 
@@ -108,9 +113,14 @@ def _build_leg(case, key: str, length_m: float, part) -> dict:
     body = recentred_body(raw)  # frame origin on end_a: node markers there (ffrf, ~15 % faster)
     energy_operator = flexible_energy_operator(body)
     damping = part_damping(lg, energy_operator, body.stiffness_matrix, body.mode_basis)
+    prepared = prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
+                                     interface_names=["end_a", "end_b"])
+    if FREE_FREE_DAMPING and prepared.damping_reduced is not None:  # ratios on the free-free modes
+        m = body.mode_basis.shape[1]
+        prepared = dataclasses.replace(prepared, damping_reduced=free_free_damping_matrix(
+            energy_operator[:6 + m, :6 + m], prepared.invariants.stiffness_reduced, damping["frame_fixed_ratios"]))
     data = {"name": body.name, "gauge_row": axial_gauge_row(raw, part, lg.flexible_stiffness_scale),
-            "prepared": prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
-                                              interface_names=["end_a", "end_b"]),
+            "prepared": prepared,
             "energy_operator": energy_operator, "damping": damping,
             "geometric_stiffness": axial_geometric_stiffness(
                 body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m,
@@ -127,11 +137,11 @@ def part_damping(leg, energy_operator: np.ndarray, stiffness_full, mode_basis) -
     The scheme is applied by free-free frequency (as Adams applies CRATIO to the free-free
     modes of an MNF): the free-free elastic modes of the reduced body (frame translation +
     rotation + modal coordinates, mass from the energy operator) sorted ascending, ratio
-    zeta_k = scheme(f_k). exudyn's modal damping matrix is diagonal in the *frame-fixed*
-    reduced modes (the floating frame sits at end_a); both sets have m = 6 + n_modes members
-    and the k-th frame-fixed mode takes zeta_k of the k-th free-free mode (index pairing;
-    for these beam-like parts the k-th modes are the same bending/axial family, and a
-    scalar or an all-equal list is exactly what the scheme says either way)."""
+    zeta_k = scheme(f_k). With ``FREE_FREE_DAMPING`` (default) the damping matrix is built on
+    those free-free modes (``ffrf_invariants.free_free_damping_matrix``: independent of the
+    frame placement); otherwise exudyn's frame-fixed modal damping (the part clamped at end_a)
+    with the k-th frame-fixed mode taking zeta_k by index pairing (the code before ffrfconv:
+    at 12+ modes it moved the all-legs peaks by 3.5 % between the two aux-beam frame placements)."""
     psi = mode_basis
     k_red = psi.T @ (stiffness_full @ psi)
     m = psi.shape[1]
