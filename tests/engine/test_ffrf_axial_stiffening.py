@@ -8,17 +8,9 @@ import numpy as np
 import pytest
 
 from flexland.engine.exudyn.ffrf import add_axial_stiffening, add_flexible_body, prepare_flexible_body
-from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness
+from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, mean_axial_force_row
 
 P_N, H_N = 1.0e5, 1.0e3  # tension along the bar, transverse tip load (z)
-
-
-def _axial_row(body, ea):
-    """N = r q: E A times the axial slope of the modes at mid-length (least squares, as the lander gauge)."""
-    x = body.nodes_m[:, 0]
-    sel = np.flatnonzero(np.abs(x - 0.5 * x.max()) < 0.2 * x.max())
-    fit = np.linalg.pinv(np.column_stack([np.ones(sel.size), x[sel] - x[sel].mean()]))
-    return ea * (fit[1] @ body.mode_basis[3 * sel, :])
 
 
 def tip_deflection(body, frame_at_tip: bool, stiffening: bool) -> float:
@@ -33,7 +25,10 @@ def tip_deflection(body, frame_at_tip: bool, stiffening: bool) -> float:
     if stiffening:
         kg = axial_geometric_stiffness(body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m,
                                        body.interface("end_b").reference_point_m)
-        add_axial_stiffening(mbs, h, kg, _axial_row(body, ea), ea / spec.length_m)
+        k_a = ea / spec.length_m
+        row = mean_axial_force_row(body.nodes_m, body.mode_basis, body.interface("end_a").node_indices,
+                                   body.interface("end_b").node_indices, k_a)
+        add_axial_stiffening(mbs, h, kg, row, k_a)
     clamp, tip, sign = ("end_b", "end_a", -1.0) if frame_at_tip else ("end_a", "end_b", 1.0)
     ground = mbs.AddObject(eii.ObjectGround())
     mg = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground,

@@ -385,8 +385,9 @@ def add_axial_stiffening(mbs, handle: FlexibleBodyHandle, unit_geometric_stiffne
     strain of the centre line, so that the bending response no longer depends on where the
     floating frame sits.
 
-    Linear modes give the axial force r q (``axial_force_row``, tension positive: E A times
-    the frame-relative axial slope) and miss the centre line's lateral slopes. With the
+    Linear modes give the axial force r q (``axial_force_row``, tension positive: E A / L times
+    the chord elongation, :func:`ffrf_invariants.mean_axial_force_row`) and miss the centre
+    line's lateral slopes. With the
     unit-tension geometric stiffness K_G (:func:`ffrf_invariants.axial_geometric_stiffness`,
     int v'^2 ds = q^T K_G q) and k_a = E A / L (``axial_stiffness_n_m``) the axial force is
     N = r q + k_a q^T K_G q / 2 and the strain energy gains

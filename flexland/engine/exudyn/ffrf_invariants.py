@@ -314,3 +314,16 @@ def free_free_damping_matrix(mass_full: np.ndarray, stiffness_reduced: np.ndarra
     g = (M @ x)[n_rigid:]
     D = g @ np.diag(2.0 * zeta * omega) @ g.T
     return 0.5 * (D + D.T)
+
+
+def mean_axial_force_row(nodes_m: np.ndarray, psi: np.ndarray, node_idx_a, node_idx_b,
+                         axial_stiffness_n_m: float) -> np.ndarray:
+    """r with r q = k_a (elongation of the chord from interface a to interface b per mode), the
+    axial force of the MEAN axial strain (k_a = E A / L). The axial-stiffening energy of
+    :func:`flexland.engine.exudyn.ffrf.add_axial_stiffening` is bounded below only with this row
+    (a local strain gauge row puts higher axial modes, whose chord elongation is zero, into N)."""
+    fa = fit_interface_rigid_motion(nodes_m, psi, node_idx_a)
+    fb = fit_interface_rigid_motion(nodes_m, psi, node_idx_b)
+    e = fb.reference_point_m - fa.reference_point_m
+    e = e / np.linalg.norm(e)
+    return float(axial_stiffness_n_m) * (e @ (fb.translation - fa.translation))

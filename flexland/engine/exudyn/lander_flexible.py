@@ -31,7 +31,8 @@ import numpy as np
 
 from flexland.engine.exudyn.ffrf import (add_axial_stiffening, add_flexible_body, axial_stiffening_energy,
                                         prepare_flexible_body, recentred_body)
-from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, free_free_damping_matrix, skew_stack
+from flexland.engine.exudyn.ffrf_invariants import (axial_geometric_stiffness, free_free_damping_matrix,
+                                                   mean_axial_force_row, skew_stack)
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
@@ -40,7 +41,7 @@ from flexland.fem.part import load_part
 from flexland.physics.modal_damping import damping_ratios, free_free_frequencies_hz
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-PREPARED_VERSION = 6  # bump when the prepared-body content changes
+PREPARED_VERSION = 7  # bump when the prepared-body content changes
 # issue ffrfconv: the scheme's ratios damp the part's free-free elastic modes (Adams damps an MNF's
 # modes), not its frame-fixed ones (the part clamped at the frame interface): the dissipation
 # then does not depend on where the frame sits. False: the frame-fixed matrix (A/B runs; it is
@@ -126,6 +127,9 @@ def _build_leg(case, key: str, length_m: float, part) -> dict:
                 body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m,
                 body.interface("end_b").reference_point_m),
             "axial_stiffness_n_m": section_ea(part, lg.flexible_stiffness_scale) / float(length_m),
+            "axial_force_row": mean_axial_force_row(
+                body.nodes_m, body.mode_basis, body.interface("end_a").node_indices,
+                body.interface("end_b").node_indices, section_ea(part, lg.flexible_stiffness_scale) / float(length_m)),
             "end_a_m": body.interface("end_a").reference_point_m,
             "end_b_m": body.interface("end_b").reference_point_m}
     return data
@@ -231,7 +235,8 @@ class FlexibleLegFactory:
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name,
                               rotation_parameters=self.rotation_parameters)
         if self.axial_stiffening:
-            add_axial_stiffening(mbs, h, data["geometric_stiffness"], data["gauge_row"], data["axial_stiffness_n_m"])
+            add_axial_stiffening(mbs, h, data["geometric_stiffness"], data["axial_force_row"],
+                                 data["axial_stiffness_n_m"])
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         if self.position_markers_for_forces:  # same point and weights, no marker rotation
@@ -240,7 +245,7 @@ class FlexibleLegFactory:
                     body=h.object_number, inertia_local_kg_m2=None,
                     extra={"handle": h, "energy_operator": data["energy_operator"],
                            "geometric_stiffness": data["geometric_stiffness"] if self.axial_stiffening else None,
-                           "axial_stiffness_n_m": data["axial_stiffness_n_m"],
+                           "axial_stiffness_n_m": data["axial_stiffness_n_m"], "axial_force_row": data["axial_force_row"],
                            "gauge_row": data["gauge_row"], "damping": data["damping"],
                            "part_key": key, "length_m": leg_len})
 
@@ -275,7 +280,8 @@ def flexible_part_energies(part: Part, pos, vel, rot, omega, q, q_t, g_m_s2: flo
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
     kg = part.extra.get("geometric_stiffness")
     if kg is not None:  # axial-force term U_G (ffrf.add_axial_stiffening)
-        strain = strain + axial_stiffening_energy(q, kg, part.extra["gauge_row"], part.extra["axial_stiffness_n_m"])
+        strain = strain + axial_stiffening_energy(q, kg, part.extra["axial_force_row"],
+                                                  part.extra["axial_stiffness_n_m"])
     d = h.prepared.damping_reduced
     damping_power = (np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None
                      else np.zeros(len(q)))
