@@ -1,4 +1,9 @@
-"""Linearised frequencies: exudyn FFRF (layout B / F) vs full FE with RBE2 interfaces."""
+"""ffrfconv. Usage: FLEXLAND_CACHE_DIR=... python benchmarks/ffrf_layout_linear.py [aux_beam_part|strut_part]
+(writes benchmarks/results/2026-12-15-ffrfconv/linear_<part>.json).
+Linearised frequencies (exudyn ComputeODE2Eigenvalues) of one leg part, 8 and 16 modes, frame at
+end_a with the constraint at end_a or at end_b (= the two frame placements of the lander), vs the
+full FE (RBE2 interfaces, shift-invert): free-free, clamped, pinned + 12 kg pad; and the static
+compliance at one end with the other clamped."""
 import numpy as np, exudyn as exu, exudyn.itemInterface as eii, sys, json
 import scipy.sparse as sp, scipy.sparse.linalg as spla
 from exudyn.rigidBodyUtilities import RigidBodyInertia, AddRigidBody

@@ -1,4 +1,6 @@
-"""Tension tie, pinned at B, end moment M at the fixed end F: rotation of F relative to the chord,
+"""ffrfconv. Usage: FLEXLAND_CACHE_DIR=... python benchmarks/ffrf_tension_tie.py N_MODES [stiff]
+(writes benchmarks/results/2026-12-15-ffrfconv/tension_tie_*.json).
+Tension tie (the lander's aux beam, case geometry), pinned at B, end moment M at the fixed end F: rotation of F relative to the chord,
 exudyn static (layout B: frame at B; layout F: frame at F) vs the exact beam-column
 (Euler-Bernoulli with tension): phi_rel = (M/P)(k coth kL - 1/L), k^2 = P/EI; P->0: M L/(3 EI)."""
 import numpy as np, exudyn as exu, exudyn.itemInterface as eii, json, sys
@@ -6,7 +8,7 @@ from flexland.case import load_case
 from flexland.engine.exudyn import lander_flexible as lf
 from flexland.engine.exudyn.lander_legs import leg_layout
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body, recentred_body, add_axial_stiffening
-from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness
+from flexland.engine.exudyn.ffrf_invariants import axial_geometric_stiffness, mean_axial_force_row
 from flexland.fem.part import load_part
 from flexland.systems import rlv_lander as sysdef
 case = load_case("cases/rlv_all_legs.toml")
@@ -21,8 +23,10 @@ T_RAMP, T_END = 0.5, 2.5
 STIFF = len(sys.argv) > 2 and sys.argv[2] == "stiff"
 KG = axial_geometric_stiffness(body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m, body.interface("end_b").reference_point_m)
 part = lf.leg_part(case, "aux_beam_part", L)
-RROW = lf.axial_gauge_row(body, part)
+RROW = mean_axial_force_row(body.nodes_m, body.mode_basis, body.interface('end_a').node_indices, body.interface('end_b').node_indices, lf.section_ea(part) / L)
 print("K_G diag", np.round(np.diag(KG), 4)[:8], "r", np.round(RROW[:8], 1))
+# dynamic relaxation (loads ramped over T_RAMP, modal damping 0.7, a rotational damper on the
+# frame): exudyn's static solver is singular with the frame at the loaded end
 Mmom = 200.0
 def rotvec(R):
     return np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2

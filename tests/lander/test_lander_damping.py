@@ -26,9 +26,11 @@ def test_per_mode_list_must_match_the_mode_count(repo):
 
 @pytest.mark.parametrize("scheme", ["adams_default", "per_mode"])
 def test_damping_matrix_gives_each_mode_its_ratio(repo, coarse_parts, scheme):
-    """The damping matrix the FFRF body carries is diagonal in the frame-fixed modes with
-    2 zeta_k omega_k, zeta_k the scheme's value at the k-th free-free frequency; the reduced
-    free-free frequencies match the full FE model's (computed independently)."""
+    """The damping matrix the FFRF body carries is diagonal in the part's free-free elastic modes
+    (their modal parts) with 2 zeta_k omega_k, zeta_k the scheme's value at the k-th free-free
+    frequency (ffrfconv: the frame-fixed modes made the dissipation depend on the frame
+    placement); the reduced free-free frequencies match the full FE model's (computed
+    independently)."""
     from flexland.engine.exudyn.lander_flexible import prepared_leg_body
 
     n = 4
@@ -44,10 +46,16 @@ def test_damping_matrix_gives_each_mode_its_ratio(repo, coarse_parts, scheme):
     assert np.allclose(damp["ratios"], want)
     if scheme == "adams_default":  # the parts' modes straddle the bands: the scheme is not flat
         assert len(set(np.round(want, 3))) >= 2
-    m_r, k_r = prep.invariants.mass_reduced, prep.invariants.stiffness_reduced
-    lam, phi = sla.eigh(k_r, m_r)
+    k_r = prep.invariants.stiffness_reduced
+    m = k_r.shape[0]
+    k_ext = np.zeros((6 + m, 6 + m))
+    k_ext[6:, 6:] = k_r
+    lam, x = sla.eigh(k_ext, data["energy_operator"][:6 + m, :6 + m])
+    phi = x[6:, 6:]  # modal parts of the elastic free-free modes
+    lam = lam[6:]
     modal_d = phi.T @ prep.damping_reduced @ phi
     omega = np.sqrt(lam)
+    assert np.allclose(omega / (2 * np.pi), f_ff, rtol=1e-6)
     assert np.allclose(np.diag(modal_d), 2 * want * omega, rtol=1e-6)
     assert np.abs(modal_d - np.diag(np.diag(modal_d))).max() < 1e-8 * np.abs(modal_d).max()
     # a single mode's free decay: x'' + 2 zeta w x' + w^2 x = 0 decays as exp(-zeta w t)
