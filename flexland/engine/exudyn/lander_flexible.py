@@ -16,6 +16,11 @@ exactly), so the mode-convergence study costs one reduction per part.
 ``leg.flexible_stiffness_scale`` multiplies the FE stiffness (= Young's modulus; CB modes
 are unchanged by the scaling): 1000 gives a quasi-rigid check of the flexible chain.
 
+Second-order terms (issue ffrfconv): every part gets the axial-force (stress-stiffening) terms
+of its centre line (``ffrf.add_axial_stiffening``; the aux beam is a tie near 3 EI/L^2, where
+linear modes alone gave a frame-dependent, even singular, bending response), and its modal
+damping acts on its free-free modes (``ffrf_invariants.free_free_damping_matrix``).
+
 Energy: :func:`flexible_energy_operator` precomputes G = B^T M B over the exact velocity field
 of the FFRF body (frame translation, frame rotation acting on x_ref + Psi q, Psi q_dot), so
 the body's kinetic energy is 0.5 c^T G c per sample; strain energy 0.5 q^T K q; modal
@@ -199,9 +204,9 @@ class FlexibleLegFactory:
     footpad: object = None  # pad factory (lander_footpad.MeshedFootpadFactory); None: rigid pad
     # issue 16 (perf4) experiment, off: True puts the aux beam's floating frame on the footpad
     # end F (node markers for the fixed pad joint, a superelement *position* marker for the
-    # spherical joint at B): -30 % CPU, 2.5x fewer Jacobians, but the peaks move by 7-10 %
-    # (undamped too), so the frame placement is not a neutral numerical choice here; see
-    # benchmarks/results/2026-12-15-perf4/README.md. Class attribute: benchmarks switch it.
+    # spherical joint at B). perf4 measured peaks 7-15 % apart from the frame at B; with the
+    # ffrfconv fixes (axial stiffening, free-free damping) the two agree within 0.4 % / 0.05 %
+    # (benchmarks/results/2026-12-15-ffrfconv). Class attribute: benchmarks switch it.
     aux_frame_at_pad = False
     # issue 16 (perf4): force connectors (the buffer spring-damper) on the superelement
     # *position* marker of end_b ('<name>_position'): the same point, weights and force as the
