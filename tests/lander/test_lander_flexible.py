@@ -118,7 +118,7 @@ def test_choose_mode_count_takes_the_first_converged_count():
 
 def test_auto_modes_picks_a_count_from_the_convergence_study(repo, coarse_parts):
     case, r = run_flexible(repo, "rlv_all_legs", coarse_parts + [
-        "leg.reduction_modes=8", "leg.auto_modes=true", "simulation.end_time_s=0.01"])
+        "leg.reduction_modes=8", "leg.n_modes=8", "leg.auto_modes=true", "simulation.end_time_s=0.01"])
     rows = r.meta["mode_convergence"]
     assert [row["n_modes"] for row in rows] == [4, 8]  # counts above reduction_modes skipped
     from flexland.analysis.convergence import choose_mode_count

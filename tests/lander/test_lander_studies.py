@@ -41,7 +41,7 @@ def test_loo_smoke(repo, tmp_path):
 
 
 def test_verdict_smoke(repo, tmp_path, coarse_parts):
-    extra = sum((["--extra", o] for o in coarse_parts + ["leg.reduction_modes=8"]), [])
+    extra = sum((["--extra", o] for o in coarse_parts + ["leg.reduction_modes=8", "leg.n_modes=8"]), [])
     assert _script(repo, "rlv_verdict").main(["--smoke", "--out", str(tmp_path), *extra]) == 0
     doc = json.loads((tmp_path / "verdict.json").read_text())
     assert set(doc["runs"]) == {"rigid", "flexible (case: Adams damping)", "flexible, constant 2 %"}

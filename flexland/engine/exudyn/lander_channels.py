@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from flexland.engine.exudyn import runner
-from flexland.engine.exudyn.lander_flexible import flexible_part_energies
+from flexland.engine.exudyn.lander_flexible import flexible_part_energies, gauge_axial_force
 from flexland.engine.exudyn.lander_footpad import pad_channels
 from flexland.engine.exudyn.sea_deck import deck_penetration
 from flexland.physics import contact, friction, oleo
@@ -81,7 +81,7 @@ def channels_from_sensors(mbs, case: sysdef.LanderCase, handles, sens):
         if "gauge_row" in strut.extra:  # compression positive, like strut_force
             j = sens["_parts"].index(strut)
             q = runner.sensor_values(mbs, sens[(j, "q")])[1]
-            chans[f"strut_gauge_force_{i + 1}"] = -(q @ strut.extra["gauge_row"])
+            chans[f"strut_gauge_force_{i + 1}"] = -gauge_axial_force(strut.extra, q)
     for key in ("strut_force", "stroke", "ground_force"):
         chans[key] = chans[f"{key}_1"]
     _, acc = runner.sensor_values(mbs, sens["rocket_acc"])

@@ -292,3 +292,15 @@ def flexible_part_energies(part: Part, pos, vel, rot, omega, q, q_t, g_m_s2: flo
                      else np.zeros(len(q)))
     return {"kinetic": kinetic, "potential": inv.mass_kg * g_m_s2 * com_z, "strain": strain,
             "damping_power": damping_power}
+
+
+def gauge_axial_force(extra: dict, q: np.ndarray) -> np.ndarray:
+    """Mid-length axial force (tension positive) of a flexible part per sample (q: (k, m)): the
+    gauge row r_g q, plus, with the axial stiffening on, the centre line's mean slope term
+    k_a q^T K_G q / 2 (a gauge measures the Green strain u' + v'^2/2, not u' alone)."""
+    q = np.atleast_2d(q)
+    force = q @ extra["gauge_row"]
+    kg = extra.get("geometric_stiffness")
+    if kg is not None:
+        force = force + 0.5 * extra["axial_stiffness_n_m"] * np.einsum("ki,ij,kj->k", q, kg, q)
+    return force
