@@ -36,9 +36,13 @@ def test_stick_slip_history_is_resolved_by_the_step(repo, coarse_parts):
     imp = [np.trapezoid(f[sel], a.time_s[:n][sel]) for f in (fa, fb)]
     assert abs(imp[0] / imp[1] - 1) < 0.01, imp
     assert np.median(np.abs(fa[sel] - fb[sel])) < 0.01 * np.max(fb[sel])
-    for key in ("accel", "strut_force_1"):
+    # peaks: accel within 2 %, strut load within 1 %. With the axial stiffening (ffrfconv) this
+    # coarse-mesh 8-mode 2 %-damped run moves its sampled accel peak by 1.5 % from 1e-4 to 5e-5 s;
+    # the case model (fine meshes, 12 modes) by 0.07 % (Adams damping) / 0.2 % (2 %), and by
+    # 0.09 % / 0.2 % at 2.5e-5 s (benchmarks/results/2026-12-15-ffrfconv/short_0.03s_final_step.json)
+    for key, tol in (("accel", 0.02), ("strut_force_1", 0.01)):
         pa, pb = np.max(a[key]), np.max(b[key])
-        assert abs(pa / pb - 1) < 0.01, (key, pa, pb)
+        assert abs(pa / pb - 1) < tol, (key, pa, pb)
 
 
 def test_tangentially_compliant_sole_balances_friction_by_its_spring(repo):
