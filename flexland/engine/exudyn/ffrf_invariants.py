@@ -250,3 +250,80 @@ def with_frame_payload(inv: FFRFInvariants, mass_kg: float, point_m, inertia_kg_
     com = (inv.mass_kg * inv.center_of_mass_m + mass_kg * p) / m_new
     inertia = inv.inertia_ref_kg_m2 + mass_kg * (p @ p * np.eye(3) - np.outer(p, p)) + J
     return replace(inv, mass_kg=m_new, center_of_mass_m=com, inertia_ref_kg_m2=inertia)
+
+
+def axial_geometric_stiffness(nodes_m: np.ndarray, psi: np.ndarray, point_a_m, point_b_m,
+                              n_slices: int = 40) -> np.ndarray:
+    """Unit-tension geometric stiffness of a beam-like part in its reduced basis (frame-relative):
+    K_G = int_0^L (v_1'^T v_1' + v_2'^T v_2') ds, so that an axial force N (tension positive)
+    adds the energy N/2 q^T K_G q (the second-order 'P-delta' work that linear FFRF modes lack).
+    v_1, v_2 (n_slices, m): lateral displacements of the centre line per mode, each the mean
+    lateral displacement of the FE nodes in one of ``n_slices`` equal slices of the axis (empty ones dropped) from
+    ``point_a_m`` to ``point_b_m`` (part frame); slopes by central differences, trapezoidal rule.
+    Beam theory (Euler-Bernoulli centre line); torsion/Wagner terms are not included."""
+    a, b = np.asarray(point_a_m, float), np.asarray(point_b_m, float)
+    length = float(np.linalg.norm(b - a))
+    e = (b - a) / length
+    e1 = np.cross(e, [1.0, 0.0, 0.0] if abs(e[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(e, e1)
+    s = (np.asarray(nodes_m, float) - a) @ e
+    edges = np.linspace(s.min(), s.max(), n_slices + 1)
+    which = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n_slices - 1)
+    counts = np.bincount(which, minlength=n_slices)
+    used = np.flatnonzero(counts)  # a coarse mesh may leave slices empty: drop them
+    if used.size < 3:
+        raise ValueError(f"axial_geometric_stiffness: nodes in {used.size} of {n_slices} axial slices, need >= 3")
+    which = np.searchsorted(used, which)
+    counts, n_slices = counts[used], used.size
+    m = psi.shape[1]
+    U = psi.reshape(-1, 3, m)
+    centres = np.bincount(which, weights=s, minlength=n_slices) / counts
+    K = np.zeros((m, m))
+    w = np.gradient(centres)  # trapezoid weights on the (non-uniform) slice centres
+    w[0], w[-1] = 0.5 * (centres[1] - centres[0]), 0.5 * (centres[-1] - centres[-2])
+    for d in (e1, e2):
+        lat = np.einsum("nim,i->nm", U, d)
+        v = np.stack([np.bincount(which, weights=lat[:, j], minlength=n_slices) for j in range(m)], axis=1) / counts[:, None]
+        dv = np.gradient(v, centres, axis=0)
+        K += dv.T @ (w[:, None] * dv)
+    return 0.5 * (K + K.T)
+
+
+def free_free_damping_matrix(mass_full: np.ndarray, stiffness_reduced: np.ndarray, damping_ratio,
+                             n_rigid: int = 6) -> np.ndarray:
+    """Modal damping of a floating-frame body applied to its FREE-FREE elastic modes (as Adams
+    damps an MNF's modes), as an m x m matrix on the modal velocities.
+
+    ``mass_full``: mass matrix over [frame translation, frame rotation, modal coordinates]
+    (6 + m); ``stiffness_reduced``: m x m; ``damping_ratio``: scalar or one per elastic
+    free-free mode, ascending. With x_k the mass-normalised elastic free-free eigenvectors
+    (omega_k), the modal velocity eta_k = x_k^T M c only involves the modal part of c (the
+    rigid rows of M x_k vanish for omega_k > 0), so D = sum_k 2 zeta_k omega_k g_k g_k^T with
+    g_k = (M x_k)[6:]. Unlike :func:`modal_damping_matrix` (frame-fixed modes, i.e. the body
+    clamped at its frame interface), this dissipation does not depend on which interface
+    carries the floating frame."""
+    m = stiffness_reduced.shape[0]
+    M = 0.5 * (mass_full + mass_full.T)
+    k = np.zeros((n_rigid + m, n_rigid + m))
+    k[n_rigid:, n_rigid:] = 0.5 * (stiffness_reduced + stiffness_reduced.T)
+    lam, x = sla.eigh(k, M)
+    lam, x = lam[n_rigid:], x[:, n_rigid:]
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
+    g = (M @ x)[n_rigid:]
+    D = g @ np.diag(2.0 * zeta * omega) @ g.T
+    return 0.5 * (D + D.T)
+
+
+def mean_axial_force_row(nodes_m: np.ndarray, psi: np.ndarray, node_idx_a, node_idx_b,
+                         axial_stiffness_n_m: float) -> np.ndarray:
+    """r with r q = k_a (elongation of the chord from interface a to interface b per mode), the
+    axial force of the MEAN axial strain (k_a = E A / L). The axial-stiffening energy of
+    :func:`flexland.engine.exudyn.ffrf.add_axial_stiffening` is bounded below only with this row
+    (a local strain gauge row puts higher axial modes, whose chord elongation is zero, into N)."""
+    fa = fit_interface_rigid_motion(nodes_m, psi, node_idx_a)
+    fb = fit_interface_rigid_motion(nodes_m, psi, node_idx_b)
+    e = fb.reference_point_m - fa.reference_point_m
+    e = e / np.linalg.norm(e)
+    return float(axial_stiffness_n_m) * (e @ (fb.translation - fa.translation))

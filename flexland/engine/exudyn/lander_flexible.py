@@ -16,6 +16,11 @@ exactly), so the mode-convergence study costs one reduction per part.
 ``leg.flexible_stiffness_scale`` multiplies the FE stiffness (= Young's modulus; CB modes
 are unchanged by the scaling): 1000 gives a quasi-rigid check of the flexible chain.
 
+Second-order terms (issue ffrfconv): every part gets the axial-force (stress-stiffening) terms
+of its centre line (``ffrf.add_axial_stiffening``; the aux beam is a tie near 3 EI/L^2, where
+linear modes alone gave a frame-dependent, even singular, bending response), and its modal
+damping acts on its free-free modes (``ffrf_invariants.free_free_damping_matrix``).
+
 Energy: :func:`flexible_energy_operator` precomputes G = B^T M B over the exact velocity field
 of the FFRF body (frame translation, frame rotation acting on x_ref + Psi q, Psi q_dot), so
 the body's kinetic energy is 0.5 c^T G c per sample; strain energy 0.5 q^T K q; modal
@@ -29,8 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
-from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body, recentred_body
-from flexland.engine.exudyn.ffrf_invariants import skew_stack
+from flexland.engine.exudyn.ffrf import (add_axial_stiffening, add_flexible_body, axial_stiffening_energy,
+                                        prepare_flexible_body, recentred_body)
+from flexland.engine.exudyn.ffrf_invariants import (axial_geometric_stiffness, free_free_damping_matrix,
+                                                   mean_axial_force_row, skew_stack)
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
@@ -39,7 +46,12 @@ from flexland.fem.part import load_part
 from flexland.physics.modal_damping import damping_ratios, free_free_frequencies_hz
 
 LENGTH_TOLERANCE = 1e-4  # the joints at both ends must close: a length error is a gap
-PREPARED_VERSION = 3  # bump when the prepared-body content changes
+PREPARED_VERSION = 7  # bump when the prepared-body content changes
+# issue ffrfconv: the scheme's ratios damp the part's free-free elastic modes (Adams damps an MNF's
+# modes), not its frame-fixed ones (the part clamped at the frame interface): the dissipation
+# then does not depend on where the frame sits. False: the frame-fixed matrix (A/B runs; it is
+# part of the prepared-body cache tag).
+FREE_FREE_DAMPING = True
 
 
 def _part_path(case, key: str) -> Path:
@@ -94,7 +106,7 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
     part = leg_part(case, key, length_m)
     tag = json.dumps({"cb": cache_key(part, n_red, 0), "n": int(lg.n_modes),
                       "scale": float(lg.flexible_stiffness_scale), "zeta": float(lg.damping_ratio),
-                      "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios),
+                      "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios), "ffd": FREE_FREE_DAMPING,
                       "v": PREPARED_VERSION}, sort_keys=True)
     return cached_by_tag(part.name, tag, lambda: _build_leg(case, key, length_m, part))
 
@@ -107,10 +119,22 @@ def _build_leg(case, key: str, length_m: float, part) -> dict:
     body = recentred_body(raw)  # frame origin on end_a: node markers there (ffrf, ~15 % faster)
     energy_operator = flexible_energy_operator(body)
     damping = part_damping(lg, energy_operator, body.stiffness_matrix, body.mode_basis)
+    prepared = prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
+                                     interface_names=["end_a", "end_b"])
+    if FREE_FREE_DAMPING and prepared.damping_reduced is not None:  # ratios on the free-free modes
+        m = body.mode_basis.shape[1]
+        prepared = dataclasses.replace(prepared, damping_reduced=free_free_damping_matrix(
+            energy_operator[:6 + m, :6 + m], prepared.invariants.stiffness_reduced, damping["frame_fixed_ratios"]))
     data = {"name": body.name, "gauge_row": axial_gauge_row(raw, part, lg.flexible_stiffness_scale),
-            "prepared": prepare_flexible_body(body, damping_ratio=damping["frame_fixed_ratios"],
-                                              interface_names=["end_a", "end_b"]),
+            "prepared": prepared,
             "energy_operator": energy_operator, "damping": damping,
+            "geometric_stiffness": axial_geometric_stiffness(
+                body.nodes_m, body.mode_basis, body.interface("end_a").reference_point_m,
+                body.interface("end_b").reference_point_m),
+            "axial_stiffness_n_m": section_ea(part, lg.flexible_stiffness_scale) / float(length_m),
+            "axial_force_row": mean_axial_force_row(
+                body.nodes_m, body.mode_basis, body.interface("end_a").node_indices,
+                body.interface("end_b").node_indices, section_ea(part, lg.flexible_stiffness_scale) / float(length_m)),
             "end_a_m": body.interface("end_a").reference_point_m,
             "end_b_m": body.interface("end_b").reference_point_m}
     return data
@@ -122,11 +146,11 @@ def part_damping(leg, energy_operator: np.ndarray, stiffness_full, mode_basis) -
     The scheme is applied by free-free frequency (as Adams applies CRATIO to the free-free
     modes of an MNF): the free-free elastic modes of the reduced body (frame translation +
     rotation + modal coordinates, mass from the energy operator) sorted ascending, ratio
-    zeta_k = scheme(f_k). exudyn's modal damping matrix is diagonal in the *frame-fixed*
-    reduced modes (the floating frame sits at end_a); both sets have m = 6 + n_modes members
-    and the k-th frame-fixed mode takes zeta_k of the k-th free-free mode (index pairing;
-    for these beam-like parts the k-th modes are the same bending/axial family, and a
-    scalar or an all-equal list is exactly what the scheme says either way)."""
+    zeta_k = scheme(f_k). With ``FREE_FREE_DAMPING`` (default) the damping matrix is built on
+    those free-free modes (``ffrf_invariants.free_free_damping_matrix``: independent of the
+    frame placement); otherwise exudyn's frame-fixed modal damping (the part clamped at end_a)
+    with the k-th frame-fixed mode taking zeta_k by index pairing (the code before ffrfconv:
+    at 12+ modes it moved the all-legs peaks by 3.5 % between the two aux-beam frame placements)."""
     psi = mode_basis
     k_red = psi.T @ (stiffness_full @ psi)
     m = psi.shape[1]
@@ -157,6 +181,11 @@ def axial_gauge_row(body, part, stiffness_scale: float = 1.0,
     sel = np.flatnonzero(np.abs(nodes[:, 2] - zc) < half_width_m)
     x, y, z = nodes[sel, 0], nodes[sel, 1], nodes[sel, 2] - zc
     fit = np.linalg.pinv(np.column_stack([np.ones_like(z), z, x, y, x * z, y * z]))
+    return section_ea(part, stiffness_scale) * (fit[1] @ body.mode_basis[3 * sel + 2, :])
+
+
+def section_ea(part, stiffness_scale: float = 1.0) -> float:
+    """E A of a tube or box-beam part (modulus scaled)."""
     if part.shape == "tube":
         ri = part.outer_radius_m - (part.wall_thickness_m or part.outer_radius_m)
         area = np.pi * (part.outer_radius_m**2 - ri**2)
@@ -164,8 +193,7 @@ def axial_gauge_row(body, part, stiffness_scale: float = 1.0,
         t = part.wall_thickness_m
         inner = (part.width_m - 2 * t) * (part.height_m - 2 * t) if t else 0.0
         area = part.width_m * part.height_m - inner
-    modulus = part.material.youngs_modulus_pa * stiffness_scale
-    return modulus * area * (fit[1] @ body.mode_basis[3 * sel + 2, :])
+    return float(part.material.youngs_modulus_pa * stiffness_scale * area)
 
 
 @dataclasses.dataclass
@@ -176,15 +204,20 @@ class FlexibleLegFactory:
     footpad: object = None  # pad factory (lander_footpad.MeshedFootpadFactory); None: rigid pad
     # issue 16 (perf4) experiment, off: True puts the aux beam's floating frame on the footpad
     # end F (node markers for the fixed pad joint, a superelement *position* marker for the
-    # spherical joint at B): -30 % CPU, 2.5x fewer Jacobians, but the peaks move by 7-10 %
-    # (undamped too), so the frame placement is not a neutral numerical choice here; see
-    # benchmarks/results/2026-12-15-perf4/README.md. Class attribute: benchmarks switch it.
+    # spherical joint at B). perf4 measured peaks 7-15 % apart from the frame at B; with the
+    # ffrfconv fixes (axial stiffening, free-free damping) the two agree within 0.4 % / 0.05 %
+    # (benchmarks/results/2026-12-15-ffrfconv). Class attribute: benchmarks switch it.
     aux_frame_at_pad = False
     # issue 16 (perf4): force connectors (the buffer spring-damper) on the superelement
     # *position* marker of end_b ('<name>_position'): the same point, weights and force as the
     # rigid marker, without its rotation and rotation Jacobian. Class attribute (A/B runs)
     position_markers_for_forces = True
     rotation_parameters = "euler_parameters"  # frame-node rotation coordinates (ffrf._NODE_TYPES)
+    # issue ffrfconv: the axial-force (stress-stiffening) term of each leg part. The aux beam is a
+    # tie at 80-90 kN, beyond 3 EI/L^2 (51 / 73 kN): without the term the linear FFRF bending
+    # response is frame-dependent (peaks 15 % apart for the two frame placements) and singular
+    # near 3 EI/L^2 (benchmarks/results/2026-12-15-ffrfconv). Class attribute: A/B runs only.
+    axial_stiffening = True
     _prepared: dict = dataclasses.field(default_factory=dict)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
@@ -206,6 +239,9 @@ class FlexibleLegFactory:
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot,
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name,
                               rotation_parameters=self.rotation_parameters)
+        if self.axial_stiffening:
+            add_axial_stiffening(mbs, h, data["geometric_stiffness"], data["axial_force_row"],
+                                 data["axial_stiffness_n_m"])
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         if self.position_markers_for_forces:  # same point and weights, no marker rotation
@@ -213,6 +249,8 @@ class FlexibleLegFactory:
         return Part(name, markers, float(prep.invariants.mass_kg), node=h.rigid_node,
                     body=h.object_number, inertia_local_kg_m2=None,
                     extra={"handle": h, "energy_operator": data["energy_operator"],
+                           "geometric_stiffness": data["geometric_stiffness"] if self.axial_stiffening else None,
+                           "axial_stiffness_n_m": data["axial_stiffness_n_m"], "axial_force_row": data["axial_force_row"],
                            "gauge_row": data["gauge_row"], "damping": data["damping"],
                            "part_key": key, "length_m": leg_len})
 
@@ -245,8 +283,24 @@ def flexible_part_energies(part: Part, pos, vel, rot, omega, q, q_t, g_m_s2: flo
     com_local = inv.center_of_mass_m[None, :] + q @ inv.mPhitTPsi.T / inv.mass_kg
     com_z = pos[:, 2] + np.einsum("kj,kj->k", a[:, 2, :], com_local)
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
+    kg = part.extra.get("geometric_stiffness")
+    if kg is not None:  # axial-force term U_G (ffrf.add_axial_stiffening)
+        strain = strain + axial_stiffening_energy(q, kg, part.extra["axial_force_row"],
+                                                  part.extra["axial_stiffness_n_m"])
     d = h.prepared.damping_reduced
     damping_power = (np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None
                      else np.zeros(len(q)))
     return {"kinetic": kinetic, "potential": inv.mass_kg * g_m_s2 * com_z, "strain": strain,
             "damping_power": damping_power}
+
+
+def gauge_axial_force(extra: dict, q: np.ndarray) -> np.ndarray:
+    """Mid-length axial force (tension positive) of a flexible part per sample (q: (k, m)): the
+    gauge row r_g q, plus, with the axial stiffening on, the centre line's mean slope term
+    k_a q^T K_G q / 2 (a gauge measures the Green strain u' + v'^2/2, not u' alone)."""
+    q = np.atleast_2d(q)
+    force = q @ extra["gauge_row"]
+    kg = extra.get("geometric_stiffness")
+    if kg is not None:
+        force = force + 0.5 * extra["axial_stiffness_n_m"] * np.einsum("ki,ij,kj->k", q, kg, q)
+    return force
