@@ -35,14 +35,16 @@ from tests.support.diagnosis_scenarios import (CAUSE_IDS, DOMINANCE, MIN_SNR, TW
 N_RUNS = 3  # 2 calibrate + 1 validate (CPU budget: 2 cores shared)
 RECORD_S = 0.4
 CALIBRATION_SEEDS = tuple(range(100, 130))
-# session-5b study (fresh: scenario and campaign seeds disjoint from every earlier study;
+# session-5c study (fresh: scenario and campaign seeds disjoint from every earlier study;
 # session 4 used scenario seeds 0-5 / 0-9 / 0-29 and campaign seeds 1000+10s+i / 500+s / 700+s,
-# session 5 scenario seeds 300-305 / 300-315 / 300-329 with the offsets below: 4000-4054 / 800-815 /
-# 2300-2329; the null calibration 100-129)
-STUDY_SINGLE_SEEDS = tuple(range(400, 406))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(400, 416))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(400, 430))
-SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 500, 2000  # campaign seed offsets (+10s+i / +s / +s)
+# session 5 scenario seeds 300-305 / 300-315 / 300-329 -> campaign 4000-4054 / 800-815 / 2300-2329,
+# session 5b 400-405 / 400-415 / 400-429 -> 5000-5054 / 900-915 / 2400-2429; the null calibration
+# 100-129). Session 5c: scenario 500-505 / 500-515 / 500-529 -> campaign 6000-6054 / 1100-1115 /
+# 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015)
+STUDY_SINGLE_SEEDS = tuple(range(500, 506))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(500, 516))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(500, 530))
+SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 600, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
 
@@ -324,8 +326,8 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
                              "campaign": {"single": f"{SINGLE_CSEED} + 10 s + cause index",
                                           "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
                                           "redraws": "+ 100000 x attempt (sizing)"}},
-           "rule": "partners='all', pair order BIC, secondary gate MIN_SECONDARY_GAIN = 0.10 on the validate "
-                   "gain (docs/diagnosis.md, session 5b)",
+           "rule": "partners='all', secondary gate MIN_SECONDARY_GAIN = 0.10 on the validate gain (session 5b), "
+                   "pair order by the members' single-fit validate score, tie 0.01 (docs/diagnosis.md, session 5c)",
            "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}
@@ -370,6 +372,10 @@ if __name__ == "__main__":
     elif sys.argv[1:2] == ["secondary-calibration"]:  # the secondary gate's threshold table
         from benchmarks.diagnose_secondary import write
         print(json.dumps(write()["table"], indent=1))
+    elif sys.argv[1:2] == ["order-calibration"]:  # BIC vs validate order of the right pairs, sessions 4-5b
+        from benchmarks.diagnose_secondary import write_order
+        d = write_order()
+        print(json.dumps({"per_study": d["per_study"], "total": d["total"]}, indent=1))
     elif sys.argv[1:2] == ["timing"]:  # the 5-run CLI-like timing alone, with the machine load
         load0 = _load()
         wall = _timing_5run()

@@ -20,6 +20,9 @@ STUDIES = {  # study -> its streamed rows files (a study run in two parts)
     "session5": ("diagnose_study_session5a_rows.jsonl", "diagnose_study_session5a_rows_rev.jsonl"),
 }
 THRESHOLDS = (None, 0.05, 0.08, 0.10, 0.12, 0.15, 0.20)
+ORDER_STUDIES = {**STUDIES, "session5b": ("diagnose_study_session5b_rows.jsonl",
+                                          "diagnose_study_session5b_rows_rev.jsonl")}
+ORDER_TIE = 0.01  # validate scores closer than this keep the BIC order (the session-5c rule)
 
 
 def load_rows(files, directory: Path = DIR) -> list:
@@ -110,4 +113,62 @@ def secondary_calibration(directory: Path = DIR) -> dict:
 def write(directory: Path = DIR) -> dict:
     doc = secondary_calibration(directory)
     (directory / "secondary_calibration.json").write_text(json.dumps(doc, indent=2))
+    return doc
+
+
+def order_by(row, pair: tuple, how: str) -> tuple:
+    """The pair (BIC order) reordered by ``how``: "bic" keeps it; "validate" names first the
+    member with the larger single-fit validate score (``score`` of the row's ``causes``),
+    a tie within ORDER_TIE keeping the BIC order."""
+    if how == "bic":
+        return pair
+    s = {c["cause"]: c["score"] for c in row["causes"]}
+    a, b = pair
+    return (b, a) if s[b] > s[a] + ORDER_TIE else (a, b)
+
+
+def order_calibration(directory: Path = DIR) -> dict:
+    """Over the two-effect campaigns of the committed studies whose named pair is the hidden
+    two causes (either order): how often each order rule names the hidden main cause first."""
+    per, rows = {}, []
+    for study, files in ORDER_STUDIES.items():
+        cnt = {"n": 0, "bic": 0, "validate": 0, "bic_strict": 0, "validate_no_tie": 0}
+        for r in load_rows(files, directory):
+            if not (r["secondary"] and r.get("named_secondary")) or r["named"] == "error":
+                continue
+            pair = bic_pair(r)
+            if set(pair) != {r["expected"], r["secondary"]}:
+                continue
+            sc = {c["cause"]: c["score"] for c in r["causes"]}
+            db = {c["cause"]: c["delta_bic"] for c in r["causes"]}
+            row = {"study": study, "scenario": r["scenario"], "true_main": r["expected"],
+                   "true_secondary": r["secondary"], "bic_order": list(pair),
+                   "scores": {k: sc[k] for k in pair}, "validate_order": list(order_by(r, pair, "validate"))}
+            row["bic_right"] = pair[0] == r["expected"]
+            row["validate_right"] = row["validate_order"][0] == r["expected"]
+            row["bic_strict_right"] = max(pair, key=lambda k: db[k]) == r["expected"]
+            row["validate_no_tie_right"] = max(pair, key=lambda k: sc[k]) == r["expected"]
+            row["delta_bic"] = {k: db[k] for k in pair}
+            cnt["bic_strict"] += row["bic_strict_right"]
+            cnt["validate_no_tie"] += row["validate_no_tie_right"]
+            cnt["n"] += 1
+            cnt["bic"] += row["bic_right"]
+            cnt["validate"] += row["validate_right"]
+            rows.append(row)
+        per[study] = cnt
+    tot = {k: sum(c[k] for c in per.values()) for k in ("n", "bic", "validate", "bic_strict", "validate_no_tie")}
+    return {"what": "two-effect campaigns whose named pair is the hidden two causes (either order; the session-5 "
+                    "effect order undone): main cause first by (a) the BIC order (the members' single-fit "
+                    "calibrate dBIC, the session-5b rule) or (b) the members' single-fit validate score (held-out "
+                    f"gain beyond noise; a tie within {ORDER_TIE} keeps the BIC order). bic = the diagnosis' BIC "
+                    "order (eligible causes first, then dBIC: session 5b); bic_strict = the larger single-fit dBIC "
+                    "regardless of eligibility; validate_no_tie = the larger score without the tie rule",
+            "command": "python -m benchmarks.bench_diagnose order-calibration",
+            "rows_files": {k: list(v) for k, v in ORDER_STUDIES.items()},
+            "per_study": per, "total": tot, "rows": rows}
+
+
+def write_order(directory: Path = DIR) -> dict:
+    doc = order_calibration(directory)
+    (directory / "order_calibration.json").write_text(json.dumps(doc, indent=2))
     return doc

@@ -45,7 +45,7 @@ def order_changes(rows) -> list:
         o = r.get("order")
         if o and o.get("swapped"):
             out.append({"scenario": r["scenario"], "by_bic": o["by_bic"], "order": o["order"],
-                        "effects": o["effects"], "expected": r["expected"], "secondary": r["secondary"],
+                        "effects": o.get("effects"), "scores": o.get("scores"), "expected": r["expected"], "secondary": r["secondary"],
                         "right": r["named"] == r["expected"]})
     return out
 

@@ -167,6 +167,20 @@ def order_pair(by_bic: list, effects: dict) -> dict:
                           "channel noise sigma, best channel, weakest calibrate run"}
 
 
+def order_by_score(by_bic: list, scores: dict, tie: float) -> dict:
+    """The naming order of a supported pair ``by_bic`` = [top by BIC, secondary] by the
+    members' single-fit validate scores (held-out gain beyond noise; the calibrate score
+    without validate runs): the larger first; closer than ``tie`` or unknown keeps the BIC
+    order. A relabelling only (the decision is made before it)."""
+    a, b = by_bic
+    sa, sb = scores.get(a, float("nan")), scores.get(b, float("nan"))
+    swapped = bool(np.isfinite(sa) and np.isfinite(sb) and sb > sa + tie)
+    return {"from": "validate", "by_bic": [a, b], "scores": {a: sa, b: sb}, "swapped": swapped,
+            "order": [b, a] if swapped else [a, b], "tie": tie,
+            "definition": "single-fit score of each member (relative reduction of the validate error "
+                          "beyond noise); the larger first, a difference within the tie keeps the BIC order"}
+
+
 def apply_order(ranking: list, order: dict) -> None:
     """Swap ranks 1 and 2 when ``order`` says so: the new second carries its pair figures
     relative to the new first alone (the report's secondary line stays true)."""

@@ -46,6 +46,7 @@ THRESHOLDS_FROM = ("null study benchmarks/results/diagnose_null_calibration.json
 N_COMBO_PARTNERS = 2  # two-cause fits of the top cause with the next candidates
 COMBO_MAX_NFEV = 10  # pair fits start at the single-cause optima
 SEPARABLE_DELTA_BIC = 10.0  # causes closer than this in dBIC are not separated by the runs
+ORDER_TIE = 0.01  # pair_order "validate": scores closer than this keep the BIC order
 MIN_SECONDARY_GAIN = 0.10  # a secondary's pair must raise the top cause's validate gain by this
 SECONDARY_GAIN_FROM = ("secondary calibration benchmarks/results/diagnose/secondary_calibration.json "
                        "(python -m benchmarks.bench_diagnose secondary-calibration): over the 60 "
@@ -108,7 +109,7 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
              report: bool = True, iso: bool = False, partners: str = "all",
-             pair_order: str = "bic") -> dict:
+             pair_order: str = "validate") -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
@@ -117,14 +118,15 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     in the single fits) or with the next N_COMBO_PARTNERS candidates of positive dBIC
     (``"top"``, the session-4 rule). The best pair names a secondary when it beats the top
     cause alone by ``MIN_DELTA_BIC`` and raises its validate gain by ``MIN_SECONDARY_GAIN``
-    (session 5b). A supported pair is named in the BIC order (``pair_order="bic"``, the
-    session-5b default) or in the order of each part's own effect (:func:`compete.order_pair`,
-    ``"effect"``, the session-5 rule, failed on its study: 2 right, 4 wrong)."""
+    (session 5b). A supported pair is named with the member of the larger single-fit validate
+    score first (``pair_order="validate"``, the session-5c default; a tie within ORDER_TIE keeps
+    the BIC order), in the BIC order (``"bic"``, session 5b) or in the order of each part's own
+    effect (:func:`compete.order_pair`, ``"effect"``, the session-5 rule, failed on its study)."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
-    if pair_order not in ("effect", "bic"):
-        raise UserInputError(f"pair_order {pair_order!r}: expected 'effect' or 'bic'")
+    if pair_order not in ("validate", "effect", "bic"):
+        raise UserInputError(f"pair_order {pair_order!r}: expected 'validate', 'effect' or 'bic'")
     camp = load_campaign(campaign_dir)
     if out_dir is not None:
         check_output_dir(out_dir)  # before the fits, not after them
@@ -221,6 +223,9 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         top["vetoed_by"] = "sensor_lowpass"
     ext = ext_model if named else None
     order = None
+    if pair_order == "validate" and named and len(ranking) > 1 and ranking[1].get("secondary"):
+        order = validate_order(ranking, ext_model)
+        _progress(f"pair order by validate score: {order['order']}", quiet)
     if pair_order == "effect" and named and len(ranking) > 1 and ranking[1].get("secondary"):
         # relabelling after the decision: each part's own effect in the pair fit
         order = compete.order_pair([top["cause"], ranking[1]["cause"]], compete.pair_part_effects(
@@ -299,6 +304,18 @@ def secondary_decision(ranking: list, pairs) -> tuple:
     return gate, ext
 
 
+def validate_order(ranking: list, ext_model: dict) -> dict:
+    """Relabel a supported pair (ranks 1-2, BIC order) by the members' single-fit validate
+    scores (:func:`compete.order_by_score`, tie ORDER_TIE); the naming decision, the extended
+    model and its gain are made before and unchanged."""
+    a, b = ranking[0], ranking[1]
+    order = compete.order_by_score([a["cause"], b["cause"]], {a["cause"]: a["score"], b["cause"]: b["score"]},
+                                   ORDER_TIE)
+    compete.apply_order(ranking, order)
+    ranking[0]["extended_score"] = ext_model["score"]
+    return order
+
+
 def _log_fit(r: dict, quiet: bool) -> None:
     form = f" [{r['form']}]" if r.get("form") else ""
     _progress(f"fitted {r['cause']}{form} in {r['wall_time_s']:.1f} s "
@@ -355,6 +372,10 @@ def _gate_note(gate, named: bool) -> str:
 def _order_note(order) -> str:
     if not order:
         return ""
+    if order["from"] == "validate":
+        (a, sa), (b, sb) = order["scores"].items()
+        return (f"; order by single-fit validate score: {order['order'][0]} first ({a} {sa:.3f}, {b} {sb:.3f}; "
+                + ("swapped from the BIC order" if order["swapped"] else "as the BIC order") + ")")
     (a, ea), (b, eb) = order["effects"].items()
     return (f"; order from the pair fit: {order['order'][0]} first by its own effect ({a} {ea:.1f}, "
             f"{b} {eb:.1f} noise sigmas; " + ("swapped from the BIC order" if order["swapped"]
