@@ -266,7 +266,8 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
-                     "reason": _reason(top, named, art) + _order_note(order) + _gate_note(secondary_gate, named)},
+                     "reason": _reason(ranking[0] if order and order["swapped"] else top, named, art)
+                     + _order_note(order) + _gate_note(secondary_gate, named)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains, "noise": ev.noise_estimates(),
                      "note": "touchdown instant in data time per run, gauge gain per channel "

@@ -157,12 +157,38 @@ def test_secondary_gate_drops_a_pair_that_fits_better_but_does_not_predict_bette
     assert dg.secondary_decision(ranking, None) == (None, ranking[0])
 
 
-def test_pair_order_default_is_bic():
+def test_pair_order_default_is_validate():
     import inspect
 
     from flexland.validation.diagnose import diagnose
-    assert inspect.signature(diagnose).parameters["pair_order"].default == "bic"
+    assert inspect.signature(diagnose).parameters["pair_order"].default == "validate"
     assert inspect.signature(diagnose).parameters["partners"].default == "all"
+
+
+def test_validate_order_names_the_member_that_predicts_the_held_out_run_better_first():
+    """Session 5c: a supported pair (A by BIC, B secondary) is relabelled by the members'
+    single-fit validate scores; within the tie the BIC order stays; the extended model's gain
+    moves with the name (the decision is unchanged)."""
+    from flexland.validation import diagnose as dg
+    assert dg.ORDER_TIE == 0.01
+    # the seal case: A (seal) leads by calibrate BIC but predicts the validate run worse than B
+    ranking, pair = _ranked(top_score=0.24)
+    gate, ext = dg.secondary_decision(ranking, [pair("B", 40.0, 0.85), pair("C", 5.0, 0.5)])
+    assert gate["passed"] and [e["cause"] for e in ranking[:2]] == ["A", "B"]
+    order = dg.validate_order(ranking, ext)
+    assert order["from"] == "validate" and order["swapped"] and order["by_bic"] == ["A", "B"]
+    assert order["order"] == ["B", "A"] and order["scores"] == {"A": 0.24, "B": 0.30}
+    assert [e["cause"] for e in ranking] == ["B", "A", "C"]
+    assert ranking[1]["secondary"] and not ranking[0]["secondary"]
+    assert ranking[0]["extended_score"] == 0.85  # the pair's gain, now under B's name
+    assert "swapped from the BIC order" in dg._order_note(order)
+    # the top predicts better, or the scores tie within 0.01: the BIC order stays
+    for top_score in (0.70, 0.295):
+        ranking, pair = _ranked(top_score=top_score)
+        _, ext = dg.secondary_decision(ranking, [pair("B", 40.0, 0.95)])
+        order = dg.validate_order(ranking, ext)
+        assert not order["swapped"] and [e["cause"] for e in ranking] == ["A", "B", "C"]
+        assert "as the BIC order" in dg._order_note(order)
 
 
 def test_secondary_gate_constant_matches_its_calibration_rows():
