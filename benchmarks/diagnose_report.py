@@ -45,7 +45,7 @@ def markdown(doc: dict) -> str:
         *([f"| false secondary (a secondary named in a single-cause campaign) | {_pct(s['false_secondary_rate'])} "
            f"({len(s['false_secondary'])}/{s['n_single']}; 95 % interval {_pct(s['false_secondary_ci95'][0])}–"
            f"{_pct(s['false_secondary_ci95'][1])}) | reported |",
-           *([f"| pair order changed by the parts' own effects | {len(s['order_changes'])} of {s['n_ordered']} "
+           *([f"| pair order changed by the order rule | {len(s['order_changes'])} of {s['n_ordered']} "
               f"ordered pairs ({sum(c['right'] for c in s['order_changes'])} to the hidden main cause) | |"]
              if s.get("n_ordered") else [])]
           + ([f"| pair partners dropped by the secondary gate | {len(s['gate_removals'])} "
@@ -79,9 +79,11 @@ def markdown(doc: dict) -> str:
                      + (" (pair fit)" if r.get("named_secondary") == r["secondary"] else "")
                      + ", SNR " + ", ".join(f"{k} {v:.1f}" for k, v in sn.items()))
     if s.get("order_changes"):
-        lines += ["", "Pair order changed by the parts' own effects (noise sigmas):", ""]
+        lines += ["", "Pair order changed by the order rule (parts' own effects in noise sigmas, or single-fit "
+                  "validate scores):", ""]
         lines += [f"- {c['scenario']}: BIC order {' + '.join(c['by_bic'])} → named {c['order'][0]} first ("
-                  + ", ".join(f"{k} {v:.1f}" for k, v in c["effects"].items()) + "); hidden main "
+                  + ", ".join(f"{k} {v:.3g}" for k, v in (c.get("scores") or c.get("effects") or {}).items())
+                  + "); hidden main "
                   f"{c['expected']}" + (f", secondary {c['secondary']}" if c["secondary"] else "")
                   + (": right" if c["right"] else ": wrong") for c in s["order_changes"]]
     if s.get("gate_removals"):
