@@ -203,3 +203,12 @@ def test_secondary_gate_constant_matches_its_calibration_rows():
     assert row["correct_secondary_kept"] == row["n_correct_secondary"] == 14
     no_gate = table(doc["rows"], 60, (None,))[0]
     assert no_gate["false_secondary"] == 30
+
+
+def test_order_calibration_reproduces_the_pre_registered_table():
+    """The session-5c evidence from the committed session-4/5a/5b rows
+    (benchmarks/diagnose_secondary.py, order_calibration.json): right pairs in the right order by
+    the validate score (tie 0.01) vs the diagnosis' BIC order, and the coordinator's variants."""
+    from benchmarks.diagnose_secondary import order_calibration
+    tot = order_calibration()["total"]
+    assert tot == {"n": 32, "bic": 25, "validate": 26, "bic_strict": 22, "validate_no_tie": 27}
