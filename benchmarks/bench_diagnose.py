@@ -13,6 +13,9 @@ variants, a random sensor chain), never from the fit model.
 * ``python -m benchmarks.bench_diagnose secondary-calibration``: the threshold table of the
   secondary gate (MIN_SECONDARY_GAIN) from the session-4/5 study rows
   (:mod:`benchmarks.diagnose_secondary`).
+* ``python -m benchmarks.bench_diagnose order-calibration``: the pair order rules (BIC vs
+  single-fit validate score) on the right pairs of the session-4/5a/5b rows
+  (``benchmarks/results/diagnose/order_calibration.json``).
 * ``python -m benchmarks.bench_diagnose timing``: the 5-run CLI-like diagnosis alone, with
   the machine load, to ``benchmarks/results/diagnose/timing_5run.json``.
 """

@@ -16,6 +16,9 @@
 4. Secondary cause: two-cause fits of the top cause; the best pair names its partner only
    when it beats the top cause alone by ``MIN_DELTA_BIC`` and raises its validate gain by
    ``MIN_SECONDARY_GAIN`` (:func:`secondary_decision`); the pair is then the extended model.
+5. Naming order of a supported pair (a relabelling after the decision): the member with the
+   larger single-fit validate score first, a tie within ``ORDER_TIE`` keeping the BIC order
+   (:func:`validate_order`, session 5c; docs/diagnosis.md).
 """
 from __future__ import annotations
 
