@@ -72,12 +72,10 @@ def explain_comparison(case, results: dict) -> list[str]:
     lines.append(text)
     scheme = case.leg.damping_scheme
     lines.append(
-        f"- Modal damping (here leg.damping_scheme = '{scheme}') sets the sign in this model: "
-        "with a constant 2 % on every mode the pad and piston swing sideways on the auxiliary "
-        "beam after touchdown, pad 1 sticks for a few ms near the acceleration peak and the "
-        "flexible peaks come out above the rigid ones; with the Adams default (10 % from "
-        "100 Hz, 100 % above 1 kHz) that swing is damped, the pad keeps sliding and the peaks "
-        "fall below rigid, with either friction regularisation. The quasi-rigid check "
-        "(E x 1000) reproduces the rigid peaks in the 200 Hz band. Variants, numbers and time "
+        f"- Modal damping (here leg.damping_scheme = '{scheme}') sets how far the flexible peaks "
+        "move from the rigid ones (less damping of the legs' modes: larger flexible peaks); "
+        "the variants (constant 2 % and 10 % on every mode, the Adams default, Adams "
+        "friction transition velocities, a low pad friction, quasi-rigid parts E x 1000, which "
+        "reproduce the rigid peaks in the 200 Hz band), their numbers and time "
         f"histories: {STUDY} (python cases/studies/rlv_verdict.py).")
     return lines
