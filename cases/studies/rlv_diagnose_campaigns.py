@@ -7,7 +7,8 @@ and ``structural_flexibility`` = the case's flexible model). The truth is the va
 :mod:`flexland.engine.exudyn.rlv_truth`, never the fit model with a catalog override:
 
 * *effect* campaigns: flexible legs of another discretisation (part meshes 0.8x the case's
-  element size, 12 or 16 CB modes instead of 8, constant modal damping 2-5 % instead of the
+  element size, 16 or 20 CB modes instead of the case's 12 (the committed session-4 campaigns:
+  12 or 16 against the case's 8 then), constant modal damping 2-5 % instead of the
   ADAMS-default scheme, leg modulus x 0.90-0.98), drawn per campaign from its seed;
 * *null* campaigns: the rigid lander;
 * both: unknown leg-height offsets 0-2 mm per leg, time step 1e-4 s (fit: 2e-4 s), and the
@@ -145,7 +146,7 @@ def write_summary(path: Path, rows: list) -> dict:
     gains = [r["gain"] for r in rows if r["hidden"] and r["named"] == r["hidden"]]
     summary = {**confusion_counts(rows),
                "median_gain_named": float(np.median(gains)) if gains else None,
-               "truth_model": "flexland.engine.exudyn.rlv_truth (flexible: 0.8x mesh, 12-16 modes, "
+               "truth_model": "flexland.engine.exudyn.rlv_truth (flexible: 0.8x mesh, 16-20 modes (session-4 campaigns: 12-16), "
                               "constant damping, modulus x0.90-0.98; null: rigid; both: leg-height "
                               "offsets 0-2 mm, step 1e-4 s) + flexland.validation.sensors",
                "fit_model": "exudyn rigid (structural_flexibility: the case's flexible model)",

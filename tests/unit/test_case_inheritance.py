@@ -244,8 +244,11 @@ def test_short_cases_equal_the_long_ones():
     # deliberate changes since (issue 14): provenance labels, the Adams default modal damping,
     # conditions 2-3 realised by a leg step instead of a 3 deg tilt, and the footpad part the
     # meshed-pad option reads (the cases keep footpad.model = "rigid")
+    # and (session 5) the flexible legs' numerical settings: 12 modes per part (converged once
+    # the legs carry their axial-force terms) and the flexible Newton limit 12 (issue 16)
     issue14 = {"leg.damping_scheme": "adams_default",
-               "footpad.part": "../fem_meshes/rlv_footpad.toml"}
+               "footpad.part": "../fem_meshes/rlv_footpad.toml",
+               "leg.n_modes": 12, "leg.flexible_newton_max_iterations": 12}
     for name in SHORT_CASES:
         new = load_case(REPO / "cases" / f"{name}.toml")
         changes = dict(issue14)

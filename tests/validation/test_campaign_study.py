@@ -37,7 +37,10 @@ def test_collect_reproduces_the_committed_study(system, tmp_path, monkeypatch):
     argv = ["--out", str(tmp_path), "--collect"] + (["--only", *only] if only else [])
     assert _script(system).main(argv) == 0
     new, old = (json.loads(p.read_text()) for p in (tmp_path / fname, committed / fname))
-    assert new["summary"] == old["summary"]
+    # the truth's description is the script's current truth (rlv: 16-20 modes since session 5;
+    # the committed campaigns were made with 12-16): everything else is collected from the data
+    strip = lambda s: {k: v for k, v in s.items() if k != "truth_model"}  # noqa: E731
+    assert strip(new["summary"]) == strip(old["summary"])
     assert [c["campaign"] for c in new["campaigns"]] == [c["campaign"] for c in old["campaigns"]]
     for a, b in zip(new["campaigns"], old["campaigns"]):
         assert a["synth_s"] is None  # collected, not made

@@ -44,7 +44,7 @@ class LanderTruth:
 
     flexible: bool = True
     mesh_factor: float = 0.8  # truth part element size / the case's (flexible only)
-    n_modes: int = 12  # CB modes per part (the case: leg.n_modes)
+    n_modes: int = 16  # CB modes per part (the case: leg.n_modes = 12)
     damping_ratio: float = 0.03  # constant modal damping on every mode
     stiffness_scale: float = 0.95  # leg modulus / data sheet
     leg_height_offsets_m: tuple = (0.0, 0.0, 0.0, 0.0)  # floor step under legs 1..4
@@ -55,14 +55,14 @@ class LanderTruth:
 
 
 def draw_truth(rng, flexible: bool) -> LanderTruth:
-    """A random truth: offsets 0-2 mm (the smallest 0); flexible: 12 or 16 modes, damping
+    """A random truth: offsets 0-2 mm (the smallest 0); flexible: 16 or 20 modes, damping
     2-5 %, modulus scale 0.90-0.98 on the 0.8x mesh (one refined mesh for every campaign:
     each mesh costs its own CB reduction)."""
     off = rng.uniform(0.0, 2e-3, sysdef.N_LEGS)
     off = tuple(float(round(x, 6)) for x in off - off.min())
     if not flexible:
         return LanderTruth(flexible=False, leg_height_offsets_m=off)
-    return LanderTruth(flexible=True, mesh_factor=0.8, n_modes=int(rng.choice([12, 16])),
+    return LanderTruth(flexible=True, mesh_factor=0.8, n_modes=int(rng.choice([16, 20])),
                        damping_ratio=float(round(rng.uniform(0.02, 0.05), 4)),
                        stiffness_scale=float(round(rng.uniform(0.90, 0.98), 4)),
                        leg_height_offsets_m=off)
