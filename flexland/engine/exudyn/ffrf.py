@@ -38,6 +38,7 @@ from exudyn.rigidBodyUtilities import GetRigidBodyNode
 from flexland.engine.exudyn.ffrf_invariants import (
     FFRFInvariants,
     RestrictedBasis,
+    axial_stiffening_jacobian,
     compute_invariants,
     fit_interface_rigid_motion,
     fixed_frame_frequencies_hz,
@@ -379,8 +380,14 @@ def configure_implicit_solver(settings, *, end_time_s: float, step_size_s: float
     settings.linearSolver.solverType = exu.LinearSolverType.EXUdense
 
 
+# Analytic Jacobian for the axial-stiffening object (False: exudyn differentiates the user force
+# numerically, the pre-issue-16 behaviour; kept as a switch for A/B timing and checks).
+AXIAL_STIFFENING_JACOBIAN = True
+
+
 def add_axial_stiffening(mbs, handle: FlexibleBodyHandle, unit_geometric_stiffness: np.ndarray,
-                         axial_force_row: np.ndarray, axial_stiffness_n_m: float) -> int:
+                         axial_force_row: np.ndarray, axial_stiffness_n_m: float,
+                         analytic_jacobian: bool | None = None) -> int:
     """Axial-force (stress-stiffening) terms of a beam-like FFRF body: the mean axial Green
     strain of the centre line, so that the bending response no longer depends on where the
     floating frame sits.
@@ -394,23 +401,37 @@ def add_axial_stiffening(mbs, handle: FlexibleBodyHandle, unit_geometric_stiffne
     U_G = (r q) q^T K_G q / 2 + k_a (q^T K_G q)^2 / 8 (bounded; exact to second order in the
     slopes for a uniform axial force), i.e. the generalized force f = -N K_G q - (q^T K_G q) r / 2
     on the modal coordinates (an ``ObjectGenericODE2`` on the modal node, Python user
-    function). :func:`axial_stiffening_energy` gives U_G for energy balances."""
+    function). :func:`axial_stiffening_energy` gives U_G for energy balances.
+
+    ``analytic_jacobian`` (default :data:`AXIAL_STIFFENING_JACOBIAN`) adds a
+    ``jacobianUserFunction`` with -df/dq (exudyn's Jacobian is that of the LHS, where the user
+    force enters with a minus sign) times fODE2
+    (:func:`ffrf_invariants.axial_stiffening_jacobian`), instead of exudyn's numerical
+    differentiation of the user force (one force call per modal coordinate per Jacobian)."""
     kg = np.ascontiguousarray(unit_geometric_stiffness, dtype=float)
     r = np.ascontiguousarray(axial_force_row, dtype=float)
     k_a = float(axial_stiffness_n_m)
     n = handle.n_modes
     if kg.shape != (n, n) or r.shape != (n,):
         raise ValueError(f"expected K_G ({n}, {n}) and r ({n},), got {kg.shape} and {r.shape}")
+    if analytic_jacobian is None:
+        analytic_jacobian = AXIAL_STIFFENING_JACOBIAN
+    half_k_a = 0.5 * k_a
+    dot = np.dot
 
     def force(mbs_, t, item, q, q_t):
         q = np.asarray(q)
-        kq = kg @ q
-        g = q @ kq
-        return -(r @ q + 0.5 * k_a * g) * kq - 0.5 * g * r
+        kq = dot(kg, q)
+        g = dot(q, kq)
+        return -(dot(r, q) + half_k_a * g) * kq - 0.5 * g * r
 
+    def jacobian(mbs_, t, item, q, q_t, f_ode2, f_ode2_t):
+        return -f_ode2 * axial_stiffening_jacobian(np.asarray(q), kg, r, k_a)
+
+    extra = {"jacobianUserFunction": jacobian} if analytic_jacobian else {}
     return mbs.AddObject(eii.ObjectGenericODE2(
         nodeNumbers=[handle.modal_node], massMatrix=np.zeros((n, n)), forceUserFunction=force,
-        visualization=eii.VObjectGenericODE2(show=False)))
+        visualization=eii.VObjectGenericODE2(show=False), **extra))
 
 
 def axial_stiffening_energy(q: np.ndarray, unit_geometric_stiffness: np.ndarray, axial_force_row: np.ndarray,

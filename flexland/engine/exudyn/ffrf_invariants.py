@@ -327,3 +327,23 @@ def mean_axial_force_row(nodes_m: np.ndarray, psi: np.ndarray, node_idx_a, node_
     e = fb.reference_point_m - fa.reference_point_m
     e = e / np.linalg.norm(e)
     return float(axial_stiffness_n_m) * (e @ (fb.translation - fa.translation))
+
+
+def axial_stiffening_force(q: np.ndarray, unit_geometric_stiffness: np.ndarray, axial_force_row: np.ndarray,
+                           axial_stiffness_n_m: float) -> np.ndarray:
+    """f(q) = -(r q + k_a g / 2) K_G q - (g / 2) r with g = q^T K_G q: the generalized force
+    (right-hand side, = -dU_G/dq) of :func:`flexland.engine.exudyn.ffrf.add_axial_stiffening`."""
+    kq = unit_geometric_stiffness @ q
+    g = float(q @ kq)
+    return -(float(axial_force_row @ q) + 0.5 * axial_stiffness_n_m * g) * kq - 0.5 * g * axial_force_row
+
+
+def axial_stiffening_jacobian(q: np.ndarray, unit_geometric_stiffness: np.ndarray, axial_force_row: np.ndarray,
+                              axial_stiffness_n_m: float) -> np.ndarray:
+    """df/dq of :func:`axial_stiffening_force` (symmetric: -Hessian of U_G):
+    -(r q + k_a g / 2) K_G - K_G q r^T - r (K_G q)^T - k_a (K_G q)(K_G q)^T (K_G symmetric)."""
+    kq = unit_geometric_stiffness @ q
+    g = float(q @ kq)
+    n_axial = float(axial_force_row @ q) + 0.5 * axial_stiffness_n_m * g
+    return -(n_axial * unit_geometric_stiffness + np.outer(kq, axial_force_row + axial_stiffness_n_m * kq)
+             + np.outer(axial_force_row, kq))
