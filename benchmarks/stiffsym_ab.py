@@ -1,0 +1,58 @@
+"""Issue 16 (stiffsym): the axial-stiffening object's analytic Jacobian vs exudyn's numerical
+differentiation of the user force, interleaved in ONE process (``benchmarks/lander_ab.py``'s
+runner; extra variant key "axial_jacobian": value of ``ffrf.AXIAL_STIFFENING_JACOBIAN``).
+Prints per pair of a repeat the largest relative change of any peak (headline + every leg).
+
+    EXP_FAST=1 python benchmarks/stiffsym_ab.py OUT.json REPEATS VARIANTS.json
+
+Not a bench_* module."""
+import json
+import os
+import sys
+
+if os.environ.get("EXP_FAST") == "1":
+    sys.exudynFast = True
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lander_ab  # noqa: E402
+
+from flexland.engine.exudyn import ffrf  # noqa: E402
+
+
+def run_variant(v: dict) -> dict:
+    ffrf.AXIAL_STIFFENING_JACOBIAN = bool(v.get("axial_jacobian", True))
+    try:
+        return lander_ab.run_variant(v)
+    finally:
+        ffrf.AXIAL_STIFFENING_JACOBIAN = True
+
+
+def peak_change(a: dict, b: dict) -> float:
+    pa, pb = {**a["headline"], **a["leg_peaks"]}, {**b["headline"], **b["leg_peaks"]}
+    return max(abs(pb[k] / pa[k] - 1.0) for k in pa)
+
+
+def main():
+    out, repeats, variants = sys.argv[1], int(sys.argv[2]), json.loads(open(sys.argv[3]).read())
+    run_variant({"t_end": 0.001})  # CB caches and imports outside the timing
+    res = {k: [] for k in variants}
+    for rep in range(repeats):
+        for name, v in variants.items():
+            row = run_variant(v)
+            res[name].append(row)
+            print(name, rep, f"{row['cpu_s']:.2f} s", row["steps"], row["newton"], row["jac"],
+                  {k: round(x, 6) for k, x in row["headline"].items()}, f"E {row['energy_error']:.4f}", flush=True)
+    names = list(variants)
+    changes = {f"{names[0]} vs {n}": [peak_change(a, b) for a, b in zip(res[names[0]], res[n])]
+               for n in names[1:] if variants[n].get("model", "flexible") == variants[names[0]].get("model", "flexible")}
+    print("largest relative peak change:", changes)
+    summary = {name: {"variant": variants[name], "cpu_s": [r["cpu_s"] for r in rows],
+                      "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items()}
+    with open(out, "w") as fh:
+        json.dump({"exudyn_fast": bool(getattr(sys, "exudynFast", False)), "repeats": repeats,
+                   "order": "interleaved", "peak_change_vs_first": changes, "variants": summary},
+                  fh, indent=1, default=float)
+
+
+if __name__ == "__main__":
+    main()
