@@ -59,9 +59,21 @@ def _timed_rigid_equal_settings(case):
 SOLVER_KEYS = {"simulation": ("step_s", "output_step_s"), "leg": ("flexible_newton_max_iterations",)}
 
 
+def model_switches() -> dict:
+    """Physics switches of the flexible lander model that live in code, not in the case (ffrfconv:
+    axial stiffening of the legs' FFRF bodies, modal damping on free-free modes). Solver-side
+    options (e.g. ffrf.AXIAL_STIFFENING_JACOBIAN) are not model data and stay out."""
+    from flexland.engine.exudyn import lander_flexible
+
+    return {"axial_stiffening": bool(lander_flexible.FlexibleLegFactory.axial_stiffening),
+            "free_free_damping": bool(lander_flexible.FREE_FREE_DAMPING)}
+
+
 def model_fingerprint(case_text: str | None = None) -> str:
     """Hash of the case's model data (its TOML content without comments, [provenance] and
-    SOLVER_KEYS) and of the two leg part files: the stored reference path applies only to the
+    SOLVER_KEYS), of the two leg part files and of the flexible model's physics switches in code
+    (:func:`model_switches`, added to the hash only when on, so that the fingerprints of entries stored
+    before the switches existed are unchanged): the stored reference path applies only to the
     model it was computed with. ``case_text``: another version of the case file (tests)."""
     import hashlib
     import json
@@ -75,11 +87,12 @@ def model_fingerprint(case_text: str | None = None) -> str:
             data.get(section, {}).pop(k, None)
     parts = [root / "fem_meshes" / "rlv_main_strut.toml", root / "fem_meshes" / "rlv_aux_beam.toml"]
     blob = json.dumps(data, sort_keys=True).encode() + b"".join(f.read_bytes() for f in parts)
+    blob += "".join(f";{name}" for name, on in model_switches().items() if on).encode()
     return hashlib.sha256(blob).hexdigest()[:16]
 
 
 def reference_figures(flex_metrics: dict, t_end: float) -> list[dict]:
-    """Peaks of this run vs the stored reference path (the code before the issue-16 speed work)."""
+    """Peaks of this run vs the stored reference path of the same model (fingerprint)."""
     import json
 
     # the stored entry whose fingerprint matches the current case and part files (entries are
