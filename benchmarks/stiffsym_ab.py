@@ -1,6 +1,7 @@
 """Issue 16 (stiffsym): the axial-stiffening object's analytic Jacobian vs exudyn's numerical
 differentiation of the user force, interleaved in ONE process (``benchmarks/lander_ab.py``'s
-runner; extra variant key "axial_jacobian": value of ``ffrf.AXIAL_STIFFENING_JACOBIAN``).
+runner; extra variant keys "axial_jacobian": value of ``ffrf.AXIAL_STIFFENING_JACOBIAN``,
+"stiffening": ``FlexibleLegFactory.axial_stiffening``, both reset after the run).
 Prints per pair of a repeat the largest relative change of any peak (headline + every leg).
 
     EXP_FAST=1 python benchmarks/stiffsym_ab.py OUT.json REPEATS VARIANTS.json
@@ -16,15 +17,19 @@ if os.environ.get("EXP_FAST") == "1":
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lander_ab  # noqa: E402
 
-from flexland.engine.exudyn import ffrf  # noqa: E402
+from flexland.engine.exudyn import ffrf, lander_flexible  # noqa: E402
+
+STIFFENING = lander_flexible.FlexibleLegFactory.axial_stiffening
 
 
 def run_variant(v: dict) -> dict:
     ffrf.AXIAL_STIFFENING_JACOBIAN = bool(v.get("axial_jacobian", True))
+    lander_flexible.FlexibleLegFactory.axial_stiffening = bool(v.get("stiffening", STIFFENING))
     try:
         return lander_ab.run_variant(v)
     finally:
         ffrf.AXIAL_STIFFENING_JACOBIAN = True
+        lander_flexible.FlexibleLegFactory.axial_stiffening = STIFFENING
 
 
 def peak_change(a: dict, b: dict) -> float:
