@@ -15,9 +15,9 @@ if os.environ.get("EXP_FAST") == "1":
     sys.exudynFast = True
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import lander_ab  # noqa: E402
+import lander_ab
 
-from flexland.engine.exudyn import ffrf, lander_flexible  # noqa: E402
+from flexland.engine.exudyn import ffrf, lander_flexible
 
 STIFFENING = lander_flexible.FlexibleLegFactory.axial_stiffening
 
@@ -38,7 +38,9 @@ def peak_change(a: dict, b: dict) -> float:
 
 
 def main():
-    out, repeats, variants = sys.argv[1], int(sys.argv[2]), json.loads(open(sys.argv[3]).read())
+    out, repeats = sys.argv[1], int(sys.argv[2])
+    with open(sys.argv[3]) as fh:
+        variants = json.load(fh)
     run_variant({"t_end": 0.001})  # CB caches and imports outside the timing
     res = {k: [] for k in variants}
     for rep in range(repeats):

@@ -9,7 +9,10 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_axial_stiffening, axial_stiffening_energy
-from flexland.engine.exudyn.ffrf_invariants import axial_stiffening_force, axial_stiffening_jacobian
+from flexland.engine.exudyn.ffrf_invariants import (
+    axial_stiffening_force,
+    axial_stiffening_jacobian,
+)
 
 N = 6
 
