@@ -67,7 +67,8 @@ def _runs(path: Path, part_dir: Path) -> list[dict]:
                          "figures": {}})
             continue
         figs = {k: float(v) for k, v in headline_metrics(res, spec).items()}
-        runs.append({"model": model,
+        t = [float(x) for x in res.time_s[:2]]
+        runs.append({"model": model, "sample_step_s": t[1] - t[0] if len(t) == 2 else 0.0,
                      "rel_tolerance": REL_TOLERANCE.get(model, FLEXIBLE_REL_TOLERANCE),
                      "overrides": {k: v for k, v in overrides.items() if k not in spec.part_keys},
                      "coarse_parts": model != "rigid" and bool(spec.part_keys),
@@ -141,6 +142,10 @@ def script_figures(script: str, out: Path) -> dict:
             "runs": [{"model": "script", "rel_tolerance": tol, "figures": figures(out)}]}
 
 
+def _is_instant(key: str) -> bool:
+    return key.startswith("time_of_") or key.endswith("rise_time_s")
+
+
 def compare(stored: dict, fresh: dict) -> list[str]:
     """Differences beyond the stored tolerance, one line each."""
     problems = []
@@ -155,9 +160,14 @@ def compare(stored: dict, fresh: dict) -> list[str]:
                             f"{run.get('not_applicable')!r} vs stored {ref.get('not_applicable')!r}")
             continue
         tol = float(ref["rel_tolerance"])
+        # an instant read off the samples (time of a peak, rise time) moves in whole output
+        # samples: a flexible run's 1e-10 differences (see FLEXIBLE_REL_TOLERANCE) can shift it by
+        # one sample, so timing figures of non-bit-reproducible models get one sample's slack
+        sample = float(run.get("sample_step_s", 0.0)) if tol > REL_TOLERANCE["rigid"] else 0.0
         for key, v in run["figures"].items():
             r = ref["figures"].get(key)
-            if r is None or not (math.isclose(v, r, rel_tol=tol, abs_tol=1e-12)
+            abs_tol = 1.01 * sample if _is_instant(key) else 1e-12
+            if r is None or not (math.isclose(v, r, rel_tol=tol, abs_tol=max(abs_tol, 1e-12))
                                  or (math.isnan(v) and math.isnan(r))):
                 problems.append(f"{fresh['case']} {run['model']} {key}: {v!r} vs stored {r!r}")
     return problems
