@@ -11,6 +11,9 @@ sys.exudynFast = True
 import numpy as np
 from flexland.case import load_case
 from flexland.engine.exudyn import lander_flexible, rlv_lander, runner
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lander_ab import set_path  # noqa: E402
 CASE = "cases/rlv_all_legs.toml"
 def run(v):
     lander_flexible.FlexibleLegFactory.aux_frame_at_pad = v.get("F", False)
@@ -23,11 +26,7 @@ def run(v):
     def configure(settings):
         base(settings)
         for k, val in v.get("solver", {}).items():
-            obj = settings
-            parts = k.split(".")
-            for p in parts[:-1]:
-                obj = getattr(obj, p)
-            setattr(obj, parts[-1], val)
+            set_path(settings, k, val)
     built.configure = configure
     r = runner.run(built, case, "flexible")
     ch = {k: np.asarray(r.channels[k]).tolist() for k in ("accel", "strut_force_1", "ground_force_1", "stroke_1") if k in r.channels}

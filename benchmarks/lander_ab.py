@@ -66,22 +66,31 @@ def run_variant(v: dict) -> dict:
             "energy_error": float(np.max(np.abs(r.channels["energy_error"]))) / impact}
 
 
-def main():
-    out, repeats, variants = sys.argv[1], int(sys.argv[2]), json.loads(open(sys.argv[3]).read())
-    # warm the CB caches and imports outside the timing
-    run_variant({"t_end": 0.001})
+def run_interleaved(variants: dict, repeats: int, run=None) -> dict:
+    """Every variant once per repeat, in turn (one process: the machine's load drifts alike)."""
+    run = run or run_variant
+    run({"t_end": 0.001})  # warm the CB caches and imports outside the timing
     res = {k: [] for k in variants}
     for rep in range(repeats):
         for name, v in variants.items():
-            row = run_variant(v)
+            row = run(v)
             res[name].append(row)
             print(name, rep, f"{row['cpu_s']:.2f} s", row["steps"], row["newton"], row["jac"],
                   {k: round(x, 6) for k, x in row["headline"].items()}, f"E {row['energy_error']:.4f}", flush=True)
-    summary = {name: {"variant": variants[name], "cpu_s": [r["cpu_s"] for r in rows],
-                      "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items()}
+    return res
+
+
+def summary(variants: dict, res: dict) -> dict:
+    return {name: {"variant": variants[name], "cpu_s": [r["cpu_s"] for r in rows],
+                   "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items()}
+
+
+def main():
+    out, repeats, variants = sys.argv[1], int(sys.argv[2]), json.loads(open(sys.argv[3]).read())
+    res = run_interleaved(variants, repeats)
     with open(out, "w") as fh:
         json.dump({"exudyn_fast": bool(getattr(sys, "exudynFast", False)), "repeats": repeats,
-                   "order": "interleaved", "variants": summary}, fh, indent=1, default=float)
+                   "order": "interleaved", "variants": summary(variants, res)}, fh, indent=1, default=float)
 
 
 if __name__ == "__main__":

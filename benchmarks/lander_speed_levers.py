@@ -19,6 +19,9 @@ from flexland.case import load_case
 from flexland.engine.exudyn import rlv_lander
 from flexland.analysis.runs import simulate
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lander_ab import set_path  # noqa: E402
+
 case_path, model, t_end, variant = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
 extra = json.loads(sys.argv[5]) if len(sys.argv) > 5 else {}
 overrides = [f"simulation.end_time_s={t_end}"] + list(extra.pop("_set", []))
@@ -27,11 +30,7 @@ orig = rlv_lander.configure_flexible_solver
 def patched(settings, *a):
     orig(settings, *a)
     for k, v in extra.items():
-        obj = settings
-        parts = k.split(".")
-        for p in parts[:-1]:
-            obj = getattr(obj, p)
-        setattr(obj, parts[-1], v)
+        set_path(settings, k, v)
 rlv_lander.configure_flexible_solver = patched
 case = load_case(case_path, overrides)
 c0, t0 = time.process_time(), time.perf_counter()

@@ -41,20 +41,12 @@ def main():
     out, repeats = sys.argv[1], int(sys.argv[2])
     with open(sys.argv[3]) as fh:
         variants = json.load(fh)
-    run_variant({"t_end": 0.001})  # CB caches and imports outside the timing
-    res = {k: [] for k in variants}
-    for rep in range(repeats):
-        for name, v in variants.items():
-            row = run_variant(v)
-            res[name].append(row)
-            print(name, rep, f"{row['cpu_s']:.2f} s", row["steps"], row["newton"], row["jac"],
-                  {k: round(x, 6) for k, x in row["headline"].items()}, f"E {row['energy_error']:.4f}", flush=True)
+    res = lander_ab.run_interleaved(variants, repeats, run_variant)
     names = list(variants)
     changes = {f"{names[0]} vs {n}": [peak_change(a, b) for a, b in zip(res[names[0]], res[n])]
                for n in names[1:] if variants[n].get("model", "flexible") == variants[names[0]].get("model", "flexible")}
     print("largest relative peak change:", changes)
-    summary = {name: {"variant": variants[name], "cpu_s": [r["cpu_s"] for r in rows],
-                      "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items()}
+    summary = lander_ab.summary(variants, res)
     with open(out, "w") as fh:
         json.dump({"exudyn_fast": bool(getattr(sys, "exudynFast", False)), "repeats": repeats,
                    "order": "interleaved", "peak_change_vs_first": changes, "variants": summary},
