@@ -27,7 +27,8 @@ from flexland.systems.rlv_lander import SYSTEM
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "rlv_all_legs.toml")
 FACTORY_DEFAULTS = {k: getattr(lander_flexible.FlexibleLegFactory, k)
-                    for k in ("aux_frame_at_pad", "position_markers_for_forces", "rotation_parameters")}
+                    for k in ("aux_frame_at_pad", "position_markers_for_forces", "rotation_parameters",
+                              "axial_stiffening", "stiffening_block")}
 
 
 def set_path(obj, key, value):

@@ -83,6 +83,8 @@ class Leg:
     strut_part: str = quantity("", doc="part file of the main strut")
     aux_beam_part: str = quantity("", doc="part file of the auxiliary beam")
     n_modes: int = quantity(8, ge=0, le=24, doc="fixed-interface CB modes per part")
+    strut_n_modes: int = quantity(0, ge=0, le=24, doc="fixed-interface CB modes of the main strut "
+                                  "part (0: leg.n_modes; the aux beam keeps leg.n_modes)")
     auto_modes: bool = quantity(False, doc="choose n_modes by convergence (flexland.analysis.convergence):"
                                 " the smallest of 4, 8, 12, 16, 24 whose peaks change < 1 % to the next")
     reduction_modes: int = quantity(24, ge=1, le=60, doc="fixed-interface modes computed and "
@@ -119,6 +121,12 @@ class Leg:
         if self.pad_tangential_stiffness_n_m and self.pad_sole_mass_kg >= self.footpad_mass_kg:
             return (f"key 'leg.pad_sole_mass_kg' = {self.pad_sole_mass_kg!r}: expected < "
                     f"leg.footpad_mass_kg ({self.footpad_mass_kg!r})")
+        if self.strut_n_modes > self.reduction_modes:
+            return (f"key 'leg.strut_n_modes' = {self.strut_n_modes!r}: expected <= leg.reduction_modes "
+                    f"({self.reduction_modes!r})")
+        if self.strut_n_modes and self.damping_scheme == "per_mode" and self.strut_n_modes != self.n_modes:
+            return (f"key 'leg.strut_n_modes' = {self.strut_n_modes!r}: expected 0 or leg.n_modes "
+                    f"({self.n_modes!r}) with leg.damping_scheme 'per_mode' (one ratio list for both parts)")
         if self.n_modes > self.reduction_modes:
             return (f"key 'leg.n_modes' = {self.n_modes!r}: expected <= leg.reduction_modes "
                     f"({self.reduction_modes!r})")

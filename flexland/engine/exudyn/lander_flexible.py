@@ -38,6 +38,7 @@ from flexland.engine.exudyn.ffrf import (add_axial_stiffening, add_flexible_body
                                         prepare_flexible_body, recentred_body)
 from flexland.engine.exudyn.ffrf_invariants import (axial_geometric_stiffness, free_free_damping_matrix,
                                                    mean_axial_force_row, skew_stack)
+from flexland.engine.exudyn.ffrf_stiffening import add_axial_stiffening_block
 from flexland.engine.exudyn.lander_legs import rigid_footpad, rigid_piston
 from flexland.engine.exudyn.lander_parts import Part, frame_from_axis
 from flexland.errors import UserInputError
@@ -91,9 +92,15 @@ def truncated_body(body, n_modes: int, stiffness_scale: float = 1.0):
         * np.sqrt(stiffness_scale))
 
 
+def part_n_modes(leg, key: str) -> int:
+    """CB modes of the part ``leg.<key>``: ``leg.strut_n_modes`` for the strut when set, else
+    ``leg.n_modes``."""
+    return int(leg.strut_n_modes) if key == "strut_part" and leg.strut_n_modes else int(leg.n_modes)
+
+
 def reduced_leg_body(case, key: str, length_m: float):
     """Cached CB reduction of a leg part (``leg.reduction_modes`` modes, no free-free solve)."""
-    n_red = max(int(case.leg.reduction_modes), int(case.leg.n_modes))
+    n_red = max(int(case.leg.reduction_modes), part_n_modes(case.leg, key))
     return build_reduced_body(leg_part(case, key, length_m), n_modes=n_red, n_free_free=0)
 
 
@@ -102,9 +109,9 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
     operator, interface points), cached on disk next to the CB cache: a rerun neither loads
     the FE matrices nor recomputes the invariants (both O(mesh size))."""
     lg = case.leg
-    n_red = max(int(lg.reduction_modes), int(lg.n_modes))
+    n_red = max(int(lg.reduction_modes), part_n_modes(lg, key))
     part = leg_part(case, key, length_m)
-    tag = json.dumps({"cb": cache_key(part, n_red, 0), "n": int(lg.n_modes),
+    tag = json.dumps({"cb": cache_key(part, n_red, 0), "n": part_n_modes(lg, key),
                       "scale": float(lg.flexible_stiffness_scale), "zeta": float(lg.damping_ratio),
                       "scheme": lg.damping_scheme, "zetas": list(lg.damping_ratios), "ffd": FREE_FREE_DAMPING,
                       "v": PREPARED_VERSION}, sort_keys=True)
@@ -114,7 +121,7 @@ def prepared_leg_body(case, key: str, length_m: float) -> dict:
 def _build_leg(case, key: str, length_m: float, part) -> dict:
     """One leg part's prepared FFRF data (cached by :func:`prepared_leg_body`)."""
     lg = case.leg
-    raw = truncated_body(reduced_leg_body(case, key, length_m), lg.n_modes,
+    raw = truncated_body(reduced_leg_body(case, key, length_m), part_n_modes(lg, key),
                          lg.flexible_stiffness_scale)
     body = recentred_body(raw)  # frame origin on end_a: node markers there (ffrf, ~15 % faster)
     energy_operator = flexible_energy_operator(body)
@@ -218,7 +225,12 @@ class FlexibleLegFactory:
     # response is frame-dependent (peaks 15 % apart for the two frame placements) and singular
     # near 3 EI/L^2 (benchmarks/results/2026-12-15-ffrfconv). Class attribute: A/B runs only.
     axial_stiffening = True
+    # issue 16 (perf5): all parts' stiffening terms in ONE ObjectGenericODE2
+    # (ffrf_stiffening.add_axial_stiffening_block, added by :meth:`finish`): one Python call per
+    # residual instead of 8, same force and Jacobian. False: one object per part (A/B runs).
+    stiffening_block = True
     _prepared: dict = dataclasses.field(default_factory=dict)
+    _stiffening: list = dataclasses.field(default_factory=list)
 
     def _prepared_body(self, key: str, length_m: float) -> dict:
         if key not in self._prepared:
@@ -240,8 +252,11 @@ class FlexibleLegFactory:
                               velocity_m_s=velocity, gravity_m_s2=gravity, name=name,
                               rotation_parameters=self.rotation_parameters)
         if self.axial_stiffening:
-            add_axial_stiffening(mbs, h, data["geometric_stiffness"], data["axial_force_row"],
-                                 data["axial_stiffness_n_m"])
+            term = (h, data["geometric_stiffness"], data["axial_force_row"], data["axial_stiffness_n_m"])
+            if self.stiffening_block:
+                self._stiffening.append(term)
+            else:
+                add_axial_stiffening(mbs, *term)
         markers = {names[0]: h.marker("end_a"),
                    names[1]: h.position_marker("end_b") if position_only_b else h.marker("end_b")}
         if self.position_markers_for_forces:  # same point and weights, no marker rotation
@@ -253,6 +268,12 @@ class FlexibleLegFactory:
                            "axial_stiffness_n_m": data["axial_stiffness_n_m"], "axial_force_row": data["axial_force_row"],
                            "gauge_row": data["gauge_row"], "damping": data["damping"],
                            "part_key": key, "length_m": leg_len})
+
+    def finish(self, mbs) -> None:
+        """After the last leg: the collected stiffening terms as one object (``stiffening_block``)."""
+        if self._stiffening:
+            add_axial_stiffening_block(mbs, self._stiffening)
+            self._stiffening = []
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
 

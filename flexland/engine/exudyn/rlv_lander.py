@@ -75,6 +75,8 @@ def build(case: sysdef.LanderCase, model: str = "rigid"):
     layouts = [leg_layout(case, i, rot, trans) for i in range(sysdef.N_LEGS)]
     floors = td.leg_offsets_m()  # differential leg height: floor step under each leg
     leg_parts = [make_leg(mbs, case, lay, velocity, gravity, i) for i, lay in enumerate(layouts)]
+    if hasattr(make_leg, "finish"):  # flexible legs: objects shared by all legs (stiffening block)
+        make_leg.finish(mbs)
     for i, (lay, parts) in enumerate(zip(layouts, leg_parts)):  # compliant pads: sole plates
         sole = compliant_sole(mbs, case, lay, velocity, gravity, i)
         if sole is not None:
@@ -252,6 +254,7 @@ def build_model(case: sysdef.LanderCase, model: str = "rigid") -> runner.BuiltMo
                        "wind_torque_n_m": [float(v) for v in handles["wind"]["torque_n_m"]]}
     if model == "flexible":
         meta["n_modes"] = case.leg.n_modes
+        meta["strut_n_modes"] = case.leg.strut_n_modes or case.leg.n_modes
         meta["part_masses_kg"] = {k: p.mass_kg for k, p in handles["legs"][0]["parts"].items()}
         parts = handles["legs"][0]["parts"]
         meta["modal_damping"] = {k: {key: v for key, v in parts[k].extra["damping"].items()
