@@ -67,8 +67,9 @@ def run_variant(v: dict) -> dict:
             "energy_error": float(np.max(np.abs(r.channels["energy_error"]))) / impact}
 
 
-def run_interleaved(variants: dict, repeats: int, run=None) -> dict:
-    """Every variant once per repeat, in turn (one process: the machine's load drifts alike)."""
+def run_interleaved(variants: dict, repeats: int, run=None, on_row=None) -> dict:
+    """Every variant once per repeat, in turn (one process: the machine's load drifts alike);
+    ``on_row(res)`` after every run (partial results survive a later failure)."""
     run = run or run_variant
     run({"t_end": 0.001})  # warm the CB caches and imports outside the timing
     res = {k: [] for k in variants}
@@ -76,6 +77,8 @@ def run_interleaved(variants: dict, repeats: int, run=None) -> dict:
         for name, v in variants.items():
             row = run(v)
             res[name].append(row)
+            if on_row:
+                on_row(res)
             print(name, rep, f"{row['cpu_s']:.2f} s", row["steps"], row["newton"], row["jac"],
                   {k: round(x, 6) for k, x in row["headline"].items()}, f"E {row['energy_error']:.4f}", flush=True)
     return res
@@ -83,15 +86,20 @@ def run_interleaved(variants: dict, repeats: int, run=None) -> dict:
 
 def summary(variants: dict, res: dict) -> dict:
     return {name: {"variant": variants[name], "cpu_s": [r["cpu_s"] for r in rows],
-                   "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items()}
+                   "cpu_s_min": min(r["cpu_s"] for r in rows), "runs": rows} for name, rows in res.items() if rows}
 
 
 def main():
     out, repeats, variants = sys.argv[1], int(sys.argv[2]), json.loads(open(sys.argv[3]).read())
-    res = run_interleaved(variants, repeats)
-    with open(out, "w") as fh:
-        json.dump({"exudyn_fast": bool(getattr(sys, "exudynFast", False)), "repeats": repeats,
-                   "order": "interleaved", "variants": summary(variants, res)}, fh, indent=1, default=float)
+
+    def write(res):
+        with open(out, "w") as fh:
+            json.dump({"exudyn_fast": bool(getattr(sys, "exudynFast", False)), "repeats": repeats,
+                       "done": [len(rows) for rows in res.values()],
+                       "order": "interleaved", "variants": summary(variants, res)}, fh, indent=1, default=float)
+    for v in variants.values():  # bad case overrides fail here, before any run
+        load_case(v.get("case", CASE), [f"simulation.end_time_s={v.get('t_end', 0.5)}", *v.get("set", [])])
+    write(run_interleaved(variants, repeats, on_row=write))
 
 
 if __name__ == "__main__":
