@@ -28,7 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "rlv_all_legs.toml")
 FACTORY_DEFAULTS = {k: getattr(lander_flexible.FlexibleLegFactory, k)
                     for k in ("aux_frame_at_pad", "position_markers_for_forces", "rotation_parameters",
-                              "axial_stiffening", "stiffening_block")}
+                              "axial_stiffening", "stiffening_block", "stiffening_zero_mass")}
 
 
 def set_path(obj, key, value):

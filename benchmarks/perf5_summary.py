@@ -18,10 +18,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REF_DEFAULT = "rlv_all_legs_flexible_0.5s_ffrfconv"
 
 
-def peak_change(a: dict, b: dict) -> tuple:
-    ch = {k: abs(a[k] - b[k]) / abs(b[k]) for k in b}
+def peak_change(a: dict, b: dict, skip: tuple = ()) -> tuple:
+    ch = {k: abs(a[k] - b[k]) / abs(b[k]) for k in b if k not in skip}
     k = max(ch, key=ch.get)
     return ch[k], k
+
+
+def cell(d: float, k: str) -> str:
+    return f"{d:.2e} ({k.replace('peak_', '').replace('max_', '')}){' **>1%**' if d > 0.01 else ''}"
 
 
 def table(ab: dict, base: str | None = None, rigid: str = "rigid_flex_settings", ref: str = REF_DEFAULT) -> str:
@@ -33,21 +37,22 @@ def table(ab: dict, base: str | None = None, rigid: str = "rigid_flex_settings",
     rows = [f"exudyn fast module: {ab['exudyn_fast']}, {ab['repeats']} repeats, {ab['order']}, t_end {sorted(t_end)} s; "
             f"peaks: headline (accel, strut force, stroke, ground force); ratio = min CPU / min CPU of '{rigid}'",
             "",
-            f"| variant | CPU s (repeats) | / rigid | steps / Newton / Jac | vs reference path `{ref}` | vs `{base}` | energy err |",
-            "|---|---|---|---|---|---|---|"]
+            f"| variant | CPU s (repeats) | / rigid | steps / Newton / Jac | vs reference path `{ref}` | vs `{base}` "
+            f"| vs `{base}` without the ground-force spike | energy err |",
+            "|---|---|---|---|---|---|---|---|"]
     rig = var[rigid]["cpu_s_min"] if rigid in var else None
     for name, v in var.items():
         r0 = v["runs"][0]
         cpu = " / ".join(f"{c:.2f}" for c in v["cpu_s"])
         ratio = f"{v['cpu_s_min'] / rig:.2f}x" if rig else "-"
         if v["variant"].get("model", "flexible") == "rigid":
-            rows.append(f"| {name} | {cpu} | {ratio} | {r0['steps']} / {r0['newton']} / {r0['jac']} | - | - | {r0['energy_error']:.4f} |")
+            rows.append(f"| {name} | {cpu} | {ratio} | {r0['steps']} / {r0['newton']} / {r0['jac']} | - | - | - "
+                        f"| {r0['energy_error']:.4f} |")
             continue
-        dr, kr = peak_change(r0["headline"], ref_peaks)
-        db, kb = peak_change(r0["headline"], var[base]["runs"][0]["headline"])
+        b0 = var[base]["runs"][0]["headline"]
         rows.append(f"| {name} | {cpu} | {ratio} | {r0['steps']} / {r0['newton']} / {r0['jac']} | "
-                    f"{dr:.2e} ({kr}){' **>1%**' if dr > 0.01 else ''} | {db:.2e} ({kb}){' **>1%**' if db > 0.01 else ''} "
-                    f"| {r0['energy_error']:.4f} |")
+                    f"{cell(*peak_change(r0['headline'], ref_peaks))} | {cell(*peak_change(r0['headline'], b0))} "
+                    f"| {cell(*peak_change(r0['headline'], b0, ('peak_ground_force_n',)))} | {r0['energy_error']:.4f} |")
     return "\n".join(rows)
 
 

@@ -25,7 +25,8 @@ def _parts(seed=7):
     return out
 
 
-def _system(block: bool, parts):
+def _system(block: bool | None, parts, mass: bool = False):
+    """block None: no stiffening objects; mass: return the system mass matrix instead."""
     mbs = exu.SystemContainer().AddSystem()
     terms = []
     for kg, r, k_a, q in parts:
@@ -36,12 +37,17 @@ def _system(block: bool, parts):
         terms.append((SimpleNamespace(n_modes=m, modal_node=node), kg, r, k_a))
     if block:
         add_axial_stiffening_block(mbs, terms)
-    else:
+    elif block is not None:
         for t in terms:
             add_axial_stiffening(mbs, *t)
     mbs.Assemble()
     solver = exu.MainSolverImplicitSecondOrder()
     solver.InitializeSolver(mbs, exu.SimulationSettings())
+    if mass:
+        stiff = range(len(parts), mbs.systemData.NumberOfObjects())  # after the bodies
+        assert all(np.size(mbs.GetObjectParameter(i, "massMatrix").Convert2DenseMatrix()) == 0 for i in stiff)
+        solver.ComputeMassMatrix(mbs)
+        return np.array(solver.GetSystemMassMatrix())
     solver.ComputeODE2RHS(mbs)
     rhs = np.array(solver.GetSystemResidual())[:sum(SIZES)]
     solver.ComputeJacobianODE2RHS(mbs, scalarFactor_ODE2=0.7, scalarFactor_ODE2_t=0.0, scalarFactor_ODE1=0.0)
@@ -57,6 +63,16 @@ def test_block_object_equals_one_object_per_part():
     assert np.abs(j_block - j_part).max() <= 1e-12 * np.abs(j_part).max()
     # block-diagonal: no coupling between parts
     assert np.abs(j_block[:SIZES[0], SIZES[0]:]).max() == 0.0
+
+
+def test_stiffening_objects_add_no_mass():
+    """perf5: the stiffening objects carry no (zero) mass matrix, which exudyn would otherwise
+    assemble entry by entry at every Newton iteration: the system mass matrix is the bodies'."""
+    parts = _parts()
+    m0 = _system(None, parts, mass=True)
+    assert np.allclose(np.diag(m0), 1.0)
+    for block in (False, True):
+        assert np.array_equal(_system(block, parts, mass=True), m0)
 
 
 def test_block_rejects_mismatched_row():

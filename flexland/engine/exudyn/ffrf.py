@@ -433,8 +433,10 @@ def add_axial_stiffening(mbs, handle: FlexibleBodyHandle, unit_geometric_stiffne
         return -f_ode2 * axial_stiffening_jacobian(np.asarray(q), kg, r, k_a)
 
     extra = {"jacobianUserFunction": jacobian} if analytic_jacobian else {}
+    # no massMatrix (the FFRF body has the modal mass): a zero dense matrix would be added entry
+    # by entry into the system mass matrix at every Newton iteration (issue 16, perf5)
     return mbs.AddObject(eii.ObjectGenericODE2(
-        nodeNumbers=[handle.modal_node], massMatrix=np.zeros((n, n)), forceUserFunction=force,
+        nodeNumbers=[handle.modal_node], forceUserFunction=force,
         visualization=eii.VObjectGenericODE2(show=False), **extra))
 
 

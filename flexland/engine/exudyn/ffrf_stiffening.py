@@ -55,10 +55,13 @@ def block_stiffening_functions(blocks):
     return force, jacobian
 
 
-def add_axial_stiffening_block(mbs, terms, analytic_jacobian: bool | None = None) -> int:
+def add_axial_stiffening_block(mbs, terms, analytic_jacobian: bool | None = None,
+                               zero_mass_matrix: bool = False) -> int:
     """One ``ObjectGenericODE2`` with the axial-stiffening terms of every part in ``terms`` =
     [(handle, K_G, r, k_a), ...] (arguments as :func:`ffrf.add_axial_stiffening`); returns its
-    object number. ``analytic_jacobian`` defaults to :data:`ffrf.AXIAL_STIFFENING_JACOBIAN`."""
+    object number. ``analytic_jacobian`` defaults to :data:`ffrf.AXIAL_STIFFENING_JACOBIAN`.
+    ``zero_mass_matrix``: give the object a dense zero mass matrix (the code before perf5's
+    last change, for A/B runs only; same results, slower)."""
     if not terms:
         raise ValueError("add_axial_stiffening_block needs at least one part")
     for h, kg, r, _ in terms:
@@ -67,8 +70,12 @@ def add_axial_stiffening_block(mbs, terms, analytic_jacobian: bool | None = None
     force, jacobian = block_stiffening_functions([(kg, r, k_a) for _, kg, r, k_a in terms])
     if analytic_jacobian is None:
         analytic_jacobian = ffrf.AXIAL_STIFFENING_JACOBIAN
-    n = sum(h.n_modes for h, _, _, _ in terms)
     extra = {"jacobianUserFunction": jacobian} if analytic_jacobian else {}
+    # no massMatrix: a zero dense (n x n) matrix (144 x 144 on the lander) is added entry by entry
+    # into the system mass matrix at every Newton iteration (0.03 s lander -20 % CPU, exact)
+    if zero_mass_matrix:
+        n = sum(h.n_modes for h, _, _, _ in terms)
+        extra["massMatrix"] = np.zeros((n, n))
     return mbs.AddObject(eii.ObjectGenericODE2(
-        nodeNumbers=[h.modal_node for h, _, _, _ in terms], massMatrix=np.zeros((n, n)), forceUserFunction=force,
+        nodeNumbers=[h.modal_node for h, _, _, _ in terms], forceUserFunction=force,
         visualization=eii.VObjectGenericODE2(show=False), **extra))

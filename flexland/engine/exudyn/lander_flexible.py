@@ -229,6 +229,8 @@ class FlexibleLegFactory:
     # (ffrf_stiffening.add_axial_stiffening_block, added by :meth:`finish`): one Python call per
     # residual instead of 8, same force and Jacobian. False: one object per part (A/B runs).
     stiffening_block = True
+    # issue 16 (perf5): True gives the block a dense zero mass matrix (the code before, A/B runs)
+    stiffening_zero_mass = False
     _prepared: dict = dataclasses.field(default_factory=dict)
     _stiffening: list = dataclasses.field(default_factory=list)
 
@@ -272,7 +274,7 @@ class FlexibleLegFactory:
     def finish(self, mbs) -> None:
         """After the last leg: the collected stiffening terms as one object (``stiffening_block``)."""
         if self._stiffening:
-            add_axial_stiffening_block(mbs, self._stiffening)
+            add_axial_stiffening_block(mbs, self._stiffening, zero_mass_matrix=self.stiffening_zero_mass)
             self._stiffening = []
 
     def __call__(self, mbs, case, lay, velocity, gravity, i: int) -> dict[str, Part]:
