@@ -43,10 +43,11 @@ CALIBRATION_SEEDS = tuple(range(100, 130))
 # session 5 scenario seeds 300-305 / 300-315 / 300-329 -> campaign 4000-4054 / 800-815 / 2300-2329,
 # session 5b 400-405 / 400-415 / 400-429 -> 5000-5054 / 900-915 / 2400-2429; the null calibration
 # 100-129). Session 5c: scenario 500-505 / 500-515 / 500-529 -> campaign 6000-6054 / 1100-1115 /
-# 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015)
-STUDY_SINGLE_SEEDS = tuple(range(500, 506))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(500, 516))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(500, 530))
+# 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015).
+# Session 6: scenario 600-605 / 600-615 / 600-629 -> campaign 7000-7054 / 1200-1215 / 2600-2629
+STUDY_SINGLE_SEEDS = tuple(range(600, 606))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(600, 616))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(600, 630))
 SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 600, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
@@ -87,6 +88,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
     # the decision's top (by BIC), for recomputing the decision at other thresholds
     dec = next((e for e in rk if e["cause"] == order["by_bic"][0]), rk[0]) if order else (rk[0] if rk else None)
     return {"order": order, "partners": partners, "secondary_gate": doc["decision"].get("secondary_gate"),
+            "pair_route": doc["decision"].get("pair_route"),
             "decided": ({"cause": dec["cause"], "delta_bic": dec["delta_bic"], "score": dec["score"],
                          "extended_score": dec.get("extended_score", dec["score"])} if dec else None),
             "sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
@@ -330,7 +332,10 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
                                           "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
                                           "redraws": "+ 100000 x attempt (sizing)"}},
            "rule": "partners='all', secondary gate MIN_SECONDARY_GAIN = 0.10 on the validate gain (session 5b), "
-                   "pair order by the members' single-fit validate score, tie 0.01 (docs/diagnosis.md, session 5c)",
+                   "pair order by the members' single-fit validate score, tie 0.01 (session 5c), pair route: the "
+                   "ineligible best single fit by dBIC gets its pairs too and is named through its pair when that "
+                   "pair passes every gate and beats the top cause's extended model by > 10 BIC (session 6; "
+                   "docs/diagnosis.md)",
            "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}

@@ -92,6 +92,13 @@ def markdown(doc: dict) -> str:
         lines += [f"- {c['scenario']}: {c['partner']} (dBIC {c['delta_bic_over_top']:+.0f}, gain "
                   f"{c['score_over_top']:+.3f}); hidden secondary {c['secondary']}"
                   + (": right" if c["right"] else ": wrong") for c in s["gate_removals"]]
+    if "route" in s:
+        lines += ["", f"Pair route (session 6): the ineligible best single fit got its pairs in {len(s['route'])} "
+                  f"campaigns, taken in {sum(c['taken'] for c in s['route'])}:", ""]
+        lines += [f"- {c['scenario']}: {c['route_cause']} → " + ("taken" if c["taken"] else "not taken")
+                  + f" ({c['why']}); named {c['named']} + {c['named_secondary']}, hidden {c['expected']}"
+                  + (f" + {c['secondary']}" if c["secondary"] else "") + (": right" if c["right"] else ": wrong")
+                  for c in s["route"]]
     if s.get("false_secondary"):
         lines += ["", "Secondary named in single-cause campaigns:", ""]
         lines += [f"- {r['scenario']}: {r['named']} + {r['named_secondary']}" for r in rows

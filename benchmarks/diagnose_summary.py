@@ -64,6 +64,20 @@ def gate_removals(rows) -> list:
     return out
 
 
+def route_changes(rows) -> list:
+    """Rows where the pair route (session 6) fitted the pairs of the ineligible best single
+    fit, whether it was taken, and whether the outcome names the hidden main cause."""
+    out = []
+    for r in rows:
+        pr = r.get("pair_route")
+        if pr:
+            out.append({"scenario": r["scenario"], "route_cause": pr["cause"], "taken": pr["taken"],
+                        "why": pr.get("why"), "pair": pr.get("pair"), "named": r["named"],
+                        "named_secondary": r.get("named_secondary"), "expected": r["expected"],
+                        "secondary": r["secondary"], "right": r["named"] == r["expected"]})
+    return out
+
+
 def _bic_order(effects, two) -> dict:
     """The same rows named in the BIC order (the order rule undone: exact, the rule is a
     relabelling recorded in ``order.by_bic``): the rule's net effect, not another study."""
@@ -97,6 +111,7 @@ def summarise(rows) -> dict:
         "false_secondary": false_sec, "false_secondary_ci95": clopper_pearson(len(false_sec), len(single)),
         "order_changes": order_changes(rows),
         "gate_removals": gate_removals(rows),
+        "route": route_changes(rows),
         "n_ordered": sum(bool(r.get("order")) for r in rows),
         "not_sized": not_sized, "errors": [r["scenario"] for r in rows if r.get("error")],
         "bic_order": _bic_order(effects, two),

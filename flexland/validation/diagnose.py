@@ -38,7 +38,7 @@ from flexland.validation.campaign import load_campaign
 from flexland.validation.causes import applicable_causes, cause_for, cause_from_key, not_applicable
 from flexland.validation.report import write_report
 from flexland.validation.signatures import signature_features  # noqa: F401 (public here too)
-from flexland.validation import compete
+from flexland.validation import compete, pair_route
 
 # Decision thresholds, frozen from the null study (docs/diagnosis.md, THRESHOLDS_FROM)
 MIN_DELTA_BIC = 10.0  # dBIC of the best cause over the baseline
@@ -112,7 +112,7 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
              report: bool = True, iso: bool = False, partners: str = "all",
-             pair_order: str = "validate") -> dict:
+             pair_order: str = "validate", route: bool = True) -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
@@ -211,10 +211,28 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
             _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
+        alt = pair_route.route_cause(ranking, MIN_DELTA_BIC) if route and pairs is not None else None
+        alt_pairs = None
+        if alt is not None:  # session 6: the best single cause by dBIC, ineligible, gets its pairs too
+            others = [e for e in ranking if e is not alt and _cause_of(e["key"], spec).model
+                      == _cause_of(alt["key"], spec).model]
+            jobs = [(alt["key"] + p["key"], [alt["unit_params"] + p["unit_params"]]) for p in others]
+            _progress(f"pair route: {', '.join(alt['cause'] + '+' + p['cause'] for p in others)}", quiet)
+            alt_pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)] if jobs else []
     finally:
         if pool is not None:
             pool.shutdown()
     secondary_gate, ext_model = secondary_decision(ranking, pairs)
+    route_rec = None
+    if alt is not None:
+        new, route_rec, gate_b = pair_route.decide(
+            ranking, ext_model, alt, alt_pairs, min_delta_bic=MIN_DELTA_BIC, min_gain=MIN_GAIN,
+            min_secondary_gain=MIN_SECONDARY_GAIN)
+        _progress(f"pair route: {route_rec['why']}", quiet)
+        if new is not None:
+            ranking, top, secondary_gate = new, new[0], gate_b
+            ext_model = next(p for p in alt_pairs if p["cause"] == top["cause"] + "+" + ranking[1]["cause"])
+        pairs = pairs + alt_pairs
     if top:
         top["extended_score"] = ext_model["score"]
         top["eligible"] = bool(top["delta_bic"] > MIN_DELTA_BIC and ext_model["score"] >= MIN_GAIN)
@@ -226,10 +244,11 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         top["vetoed_by"] = "sensor_lowpass"
     ext = ext_model if named else None
     order = None
-    if pair_order == "validate" and named and len(ranking) > 1 and ranking[1].get("secondary"):
+    routed = bool(route_rec and route_rec["taken"])  # a routed pair keeps the BIC order
+    if pair_order == "validate" and named and not routed and len(ranking) > 1 and ranking[1].get("secondary"):
         order = validate_order(ranking, ext_model)
         _progress(f"pair order by validate score: {order['order']}", quiet)
-    if pair_order == "effect" and named and len(ranking) > 1 and ranking[1].get("secondary"):
+    if pair_order == "effect" and named and not routed and len(ranking) > 1 and ranking[1].get("secondary"):
         # relabelling after the decision: each part's own effect in the pair fit
         order = compete.order_pair([top["cause"], ranking[1]["cause"]], compete.pair_part_effects(
             ev, top["key"] + ranking[1]["key"], ext_model["params"], _cause_of, spec))
@@ -266,11 +285,13 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                      "artefact_margin": ARTEFACT_MARGIN, "thresholds_from": THRESHOLDS_FROM,
                      "min_secondary_gain": MIN_SECONDARY_GAIN, "secondary_gain_from": SECONDARY_GAIN_FROM,
                      "secondary_gate": secondary_gate, "pair_order": pair_order,
+                     "pair_route": route_rec, "route": route,
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
                      "reason": _reason(ranking[0] if order and order["swapped"] else top, named, art)
-                     + _order_note(order) + _gate_note(secondary_gate, named)},
+                     + _order_note(order) + pair_route.note(route_rec if named else None)
+                     + _gate_note(secondary_gate, named)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains, "noise": ev.noise_estimates(),
                      "note": "touchdown instant in data time per run, gauge gain per channel "
