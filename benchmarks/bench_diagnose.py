@@ -247,10 +247,11 @@ def _log_row(r, log) -> None:
             f"{r['wall_s']:.0f} s (load {r['load_avg_1min']:.1f})")
 
 
-def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
+def study(specs, log=None, concurrent: int = 1, rows_file=None, workers: int = 2) -> list:
     """Rows of the study specs; ``concurrent`` > 1: that many campaigns at a time, each
-    diagnosed with one fit process (the same fits, serially: the same results).
-    ``rows_file``: each row appended as a JSON line when it is done."""
+    diagnosed with one fit process (the same fits, serially: the same results); else one at a
+    time with ``workers`` fit processes. ``rows_file``: each row appended as a JSON line when
+    it is done."""
     def keep(row):
         _log_row(row, log)
         if rows_file is not None:
@@ -260,7 +261,7 @@ def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
     rows = []
     if concurrent <= 1:
         for spec in specs:
-            rows.append(study_task(spec))
+            rows.append(study_task(spec, workers))
             keep(rows[-1])
         return rows
     import concurrent.futures as cf
@@ -425,10 +426,12 @@ if __name__ == "__main__":
                "failures": [], "durations_s": {}}
         (out / "benchmarks.json").write_text(json.dumps(doc, indent=2, default=str))
         (out / "benchmarks.md").write_text(bm.to_markdown(doc))
-    elif sys.argv[1:2] == ["rows"]:  # a part of the study: rows FILE [--reverse] [--concurrent N]
+    elif sys.argv[1:2] == ["rows"]:  # a part of the study: rows FILE [--reverse] [--concurrent N] [--workers W]
         specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
         n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
-        study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
+        w = int(sys.argv[sys.argv.index("--workers") + 1]) if "--workers" in sys.argv else 2  # with --concurrent 1
+        study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]),
+              workers=w)
     elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again: [--partners top|all] NAMES
         args = sys.argv[2:]
         partners = "all"
