@@ -43,10 +43,11 @@ CALIBRATION_SEEDS = tuple(range(100, 130))
 # session 5 scenario seeds 300-305 / 300-315 / 300-329 -> campaign 4000-4054 / 800-815 / 2300-2329,
 # session 5b 400-405 / 400-415 / 400-429 -> 5000-5054 / 900-915 / 2400-2429; the null calibration
 # 100-129). Session 5c: scenario 500-505 / 500-515 / 500-529 -> campaign 6000-6054 / 1100-1115 /
-# 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015)
-STUDY_SINGLE_SEEDS = tuple(range(500, 506))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(500, 516))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(500, 530))
+# 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015).
+# Session 6: scenario 600-605 / 600-615 / 600-629 -> campaign 7000-7054 / 1200-1215 / 2600-2629
+STUDY_SINGLE_SEEDS = tuple(range(600, 606))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(600, 616))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(600, 630))
 SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 600, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
@@ -87,6 +88,7 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
     # the decision's top (by BIC), for recomputing the decision at other thresholds
     dec = next((e for e in rk if e["cause"] == order["by_bic"][0]), rk[0]) if order else (rk[0] if rk else None)
     return {"order": order, "partners": partners, "secondary_gate": doc["decision"].get("secondary_gate"),
+            "pair_route": doc["decision"].get("pair_route"),
             "decided": ({"cause": dec["cause"], "delta_bic": dec["delta_bic"], "score": dec["score"],
                          "extended_score": dec.get("extended_score", dec["score"])} if dec else None),
             "sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
@@ -245,10 +247,11 @@ def _log_row(r, log) -> None:
             f"{r['wall_s']:.0f} s (load {r['load_avg_1min']:.1f})")
 
 
-def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
+def study(specs, log=None, concurrent: int = 1, rows_file=None, workers: int = 2) -> list:
     """Rows of the study specs; ``concurrent`` > 1: that many campaigns at a time, each
-    diagnosed with one fit process (the same fits, serially: the same results).
-    ``rows_file``: each row appended as a JSON line when it is done."""
+    diagnosed with one fit process (the same fits, serially: the same results); else one at a
+    time with ``workers`` fit processes. ``rows_file``: each row appended as a JSON line when
+    it is done."""
     def keep(row):
         _log_row(row, log)
         if rows_file is not None:
@@ -258,7 +261,7 @@ def study(specs, log=None, concurrent: int = 1, rows_file=None) -> list:
     rows = []
     if concurrent <= 1:
         for spec in specs:
-            rows.append(study_task(spec))
+            rows.append(study_task(spec, workers))
             keep(rows[-1])
         return rows
     import concurrent.futures as cf
@@ -330,7 +333,10 @@ def write_study(out: Path, rows: list, meta: dict, wall5, load5) -> list:
                                           "two": f"{TWO_CSEED} + s", "null": f"{NULL_CSEED} + s",
                                           "redraws": "+ 100000 x attempt (sizing)"}},
            "rule": "partners='all', secondary gate MIN_SECONDARY_GAIN = 0.10 on the validate gain (session 5b), "
-                   "pair order by the members' single-fit validate score, tie 0.01 (docs/diagnosis.md, session 5c)",
+                   "pair order by the members' single-fit validate score, tie 0.01 (session 5c), pair route: the "
+                   "ineligible best single fit by dBIC gets its pairs too and is named through its pair when that "
+                   "pair passes every gate and beats the top cause's extended model by > 10 BIC (session 6; "
+                   "docs/diagnosis.md)",
            "n_runs": N_RUNS, "record_s": RECORD_S, "summary": summ, "wall_5run_campaign_s": wall5,
            "load_avg_1min_before_5run": load5, "study_concurrent_campaigns": STUDY_CONCURRENT,
            "n_planned": len(_scenarios()), "rows": rows}
@@ -420,10 +426,12 @@ if __name__ == "__main__":
                "failures": [], "durations_s": {}}
         (out / "benchmarks.json").write_text(json.dumps(doc, indent=2, default=str))
         (out / "benchmarks.md").write_text(bm.to_markdown(doc))
-    elif sys.argv[1:2] == ["rows"]:  # a part of the study: rows FILE [--reverse] [--concurrent N]
+    elif sys.argv[1:2] == ["rows"]:  # a part of the study: rows FILE [--reverse] [--concurrent N] [--workers W]
         specs = _scenarios()[::-1] if "--reverse" in sys.argv else _scenarios()
         n = int(sys.argv[sys.argv.index("--concurrent") + 1]) if "--concurrent" in sys.argv else STUDY_CONCURRENT
-        study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]))
+        w = int(sys.argv[sys.argv.index("--workers") + 1]) if "--workers" in sys.argv else 2  # with --concurrent 1
+        study(specs, log=lambda m: print(m, file=sys.stderr, flush=True), concurrent=n, rows_file=Path(sys.argv[2]),
+              workers=w)
     elif sys.argv[1:2] == ["whatif-partners"]:  # named study campaigns again: [--partners top|all] NAMES
         args = sys.argv[2:]
         partners = "all"
