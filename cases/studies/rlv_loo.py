@@ -27,6 +27,9 @@ held-out condition at the rigid-fitted point. Result of record:
 
     python cases/studies/rlv_loo.py --set orifice_precharge_tilt --max-simulations 40 \
         --flexible-predict --out cases/studies/results/rlv_loo_named
+
+``--flexible-only`` (with ``--set``): only the flexible predictions again, at the rigid fits
+committed in ``OUT/loo.json`` (after a change of the flexible model; the fits stay).
 """
 from __future__ import annotations
 
@@ -180,6 +183,9 @@ def main(argv=None) -> int:
     ap.add_argument("--flexible-predict", action="store_true",
                     help="with --set: also predict each held-out condition with the flexible model "
                          "at the rigid-fitted point (multi-fidelity; one flexible run per prediction)")
+    ap.add_argument("--flexible-only", action="store_true",
+                    help="with --set: keep the rigid fits committed in OUT/loo.json and rerun only the "
+                         "flexible predictions at them (no refit)")
     ap.add_argument("--jacobian", default=None, help="with --set: sensitivity.json giving the "
                     "reference-point Jacobian (default: cases/studies/results/rlv_loo_sensitivity)")
     ap.add_argument("--workers", type=int, default=3, help="with --flexible-predict: parallel flexible runs")
@@ -188,6 +194,8 @@ def main(argv=None) -> int:
     if args.set:
         import rlv_loo_named
 
+        if args.flexible_only:
+            return rlv_loo_named.rerun_flexible(args, PAPER_FLEX_ERR)
         return rlv_loo_named.run(args, NAMED_SETS[args.set], PAPER_FLEX_ERR)
     overrides = {"simulation.end_time_s": 0.02} if args.smoke else {}
     budget = 8 if args.smoke else args.max_simulations

@@ -15,6 +15,8 @@ Writes ``loo.json``, ``loo.md`` and ``loo.png``.
 from __future__ import annotations
 
 import json
+import os
+import sys
 import time
 from pathlib import Path
 
@@ -136,7 +138,11 @@ def markdown(doc, paper) -> str:
                 "condition at the rigid-fitted point, with the rigid prediction's interval half-width; "
                 "the fit itself never saw the flexible model." if flex else ""),
              f"Command: `{doc['command']}`" + (" (smoke size: not a result)" if doc["smoke"] else ""),
-             f"Wall time {doc['wall_time_s'] / 60:.1f} min.", ""]
+             f"Wall time {doc['wall_time_s'] / 60:.1f} min."]
+    if "flexible_rerun" in doc:
+        lines.append(f"Flexible predictions rerun at these committed fits (no refit): "
+                     f"`{doc['flexible_rerun']['command']}`, {doc['flexible_rerun']['wall_time_s'] / 60:.1f} min.")
+    lines += [""]
     lines += [
              "## Knobs", "", "| knob | bounds | meaning | why these bounds |", "|---|---|---|---|"]
     for k in doc["knobs"]:
@@ -244,18 +250,64 @@ def run(args, knob_names, paper) -> int:
             jobs += [(len(doc["protocols"]) - 1, pool.submit(_flexible_job, (h, fitted, extra, preds[h])))
                      for h in held]
         (out / "loo.partial.json").write_text(json.dumps(doc, indent=1, default=float))
-    for k, fut in jobs:
-        held, pred, wall = fut.result()
-        doc["protocols"][k].setdefault("flexible_predictions", {})[held] = pred
-        doc["protocols"][k].setdefault("flexible_wall_s", {})[held] = wall
-        print(f"[flexible] {doc['protocols'][k]['name']}: {held} {wall:.0f} s", flush=True)
+    collect_flexible(doc, [(k, fut.result()) for k, fut in jobs])
     if pool is not None:
         pool.shutdown()
     (out / "loo.partial.json").unlink(missing_ok=True)
     doc["wall_time_s"] = time.time() - t0
+    return write_outputs(doc, paper, out)
+
+
+def collect_flexible(doc, results) -> None:
+    """Store flexible predictions ((protocol index, ``_flexible_job`` result) pairs) in ``doc``."""
+    for k, (held, pred, wall) in results:
+        doc["protocols"][k].setdefault("flexible_predictions", {})[held] = pred
+        doc["protocols"][k].setdefault("flexible_wall_s", {})[held] = wall
+        print(f"[flexible] {doc['protocols'][k]['name']}: {held} {wall:.0f} s", flush=True)
+
+
+def write_outputs(doc, paper, out: Path) -> int:
     text = markdown(doc, paper)
     (out / "loo.md").write_text(text)
     (out / "loo.json").write_text(json.dumps(doc, indent=1, default=float))
     figure(doc, paper, out / "loo.png")
     print(f"wrote {out / 'loo.md'}")
     return 0
+
+
+def rerun_flexible(args, paper) -> int:
+    """``--flexible-only``: the flexible predictions again at the rigid fits committed in
+    ``OUT/loo.json`` (same held-out conditions, same interval half-widths); fits untouched."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    out = Path(args.out)
+    path = out / "loo.json"
+    doc = json.loads(path.read_text()) if path.is_file() else None
+    if doc is None or doc["set"] != args.set or doc["smoke"] != args.smoke:
+        found = "no file" if doc is None else f"set {doc['set']!r} (smoke {doc['smoke']})"
+        print(f"--flexible-only: {path}: {found}, expected the committed fits of set {args.set!r} "
+              f"(smoke {args.smoke}); run without --flexible-only first", file=sys.stderr)
+        raise SystemExit(2)
+    t0 = time.time()
+    jobs = [(k, (h, pr["fit"], doc["overrides"], pr["predictions"][h]))
+            for k, pr in enumerate(doc["protocols"]) for h in pr["predictions"]]
+    if args.workers > 1:
+        with ProcessPoolExecutor(max_workers=args.workers, mp_context=get_context("spawn")) as pool:
+            futures = [(k, pool.submit(_flexible_job, job)) for k, job in jobs]
+            results = []
+            for k, fut in futures:
+                results.append((k, fut.result()))
+                print(f"[flexible] done {results[-1][1][0]} ({results[-1][1][2]:.0f} s)", flush=True)
+    else:
+        results = [(k, _flexible_job(job)) for k, job in jobs]
+    for pr in doc["protocols"]:
+        pr.pop("flexible_predictions", None)
+        pr.pop("flexible_wall_s", None)
+    collect_flexible(doc, results)
+    doc["flexible_predict"] = True
+    doc["flexible_rerun"] = {"command": f"python cases/studies/rlv_loo.py --set {args.set} --flexible-only"
+                                        + (" --smoke" if args.smoke else "") + f" --out {args.out}",
+                             "wall_time_s": time.time() - t0, "workers": args.workers,
+                             "exudyn_module": os.environ.get("EXUDYN_MODULE", "")}
+    return write_outputs(doc, paper, out)

@@ -93,3 +93,40 @@ def test_named_loo_smoke_protocols(repo, tmp_path):
     wins, total = doc["loo_channels_below_paper"]["rigid"]
     assert total == 9 and f"rigid **{wins} of 9**" in (tmp_path / "loo.md").read_text()
     assert (tmp_path / "loo.png").stat().st_size > 0
+
+
+def test_flexible_only_reruns_the_predictions_at_the_committed_fits(repo, tmp_path, monkeypatch, capsys):
+    """``--flexible-only``: one flexible evaluation per held-out condition at exactly the
+    committed rigid fit, the rigid interval half-widths kept, the fits untouched (the
+    flexible model here is a stand-in 10 % above the test; no simulation)."""
+    import shutil
+
+    loo = _script(repo, "rlv_loo")
+    named = _script(repo, "rlv_loo_named")
+    shutil.copy(repo / "cases/studies/results/rlv_loo_named/loo.json", tmp_path / "loo.json")
+    before = json.loads((tmp_path / "loo.json").read_text())
+    calls = []
+
+    def fake_evaluate(name, values, extra=None, model="rigid"):
+        calls.append((name, dict(values), model))
+        return {c: 1.1 * v for c, v in named.rc.reference_values(name).items()}
+
+    monkeypatch.setattr(named.rc, "evaluate", fake_evaluate)
+    argv = ["--set", "orifice_precharge_tilt", "--flexible-only", "--workers", "1", "--out", str(tmp_path)]
+    assert loo.main(argv) == 0
+    after = json.loads((tmp_path / "loo.json").read_text())
+    expected = [(h, pr["fit"]["values"], "flexible") for pr in before["protocols"] for h in pr["predictions"]]
+    assert calls == expected  # 3 held-out + 2 condition-1-only predictions, at the committed fits
+    for a, b in zip(after["protocols"], before["protocols"]):
+        assert a["fit"] == b["fit"] and a["predictions"] == b["predictions"]
+        for h, pred in a["flexible_predictions"].items():
+            for c, v in pred.items():
+                assert v["relative_error"] == pytest.approx(0.1)
+                rigid = b["predictions"][h][c]
+                assert v["upper"] - v["lower"] == pytest.approx(rigid["upper"] - rigid["lower"])
+    text = (tmp_path / "loo.md").read_text()
+    # 10 % is below the paper's error only for the all-legs strut (10.7 %) and 1-2-1 accel (10.6 %)
+    assert "flexible at the rigid fit **2 of 9**" in text and "rerun at these committed fits" in text
+    with pytest.raises(SystemExit) as exc:  # another set's file: one line, exit 2
+        loo.main(["--set", "orifice_precharge_cg", "--flexible-only", "--out", str(tmp_path)])
+    assert exc.value.code == 2 and "orifice_precharge_cg" in capsys.readouterr().err
