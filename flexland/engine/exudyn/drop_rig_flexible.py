@@ -14,6 +14,9 @@ x = -(z - z0).
   the same oleo-pneumatic law as the rigid rig (compiled symbolic by default).
 * Footpad: point mass, vertical only, ground contact law as in the rigid rig.
 * Structural damping: modal, ``structure.damping_ratio`` on every frame-fixed reduced mode.
+* Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``AXIAL_STIFFENING`` adds the
+  axial-force term of the strut's centre line, ``FREE_FREE_DAMPING`` puts the damping on the
+  free-free modes (A/B switches; benchmarks/results/2026-12-25-axial).
 
 Channels are those of the rigid rig; ``accel`` is the carriage (frame) acceleration and the
 energy channels include the structure's kinetic, strain and gravity energy and its modal
@@ -31,9 +34,11 @@ import numpy as np
 from flexland.engine.exudyn import runner
 from flexland.engine.exudyn.ffrf import add_flexible_body, load_subspace_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
+from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function
 from flexland.errors import UserInputError
 from flexland.fem.cache import build_reduced_body
+from flexland.fem.part import load_part
 from flexland.physics import contact, oleo
 from flexland.systems import drop_rig
 
@@ -90,6 +95,9 @@ def vertical_subspace(body, A):
     return load_subspace_body(body, {"end_b": [d]}, [d])[0]
 
 
+# issue axial: module switches for A/B runs (benchmarks/axial_load_check.py)
+AXIAL_STIFFENING = False
+FREE_FREE_DAMPING = False
 _PREPARED: dict = {}  # in-process cache of prepared structures (a sweep's samples share one part)
 _PREPARED_MAX = 4
 
@@ -109,7 +117,7 @@ def prepared_structure(case: drop_rig.DropRigCase, body=None, full_basis: bool =
     O(mesh size), the solve is not. Keyed by the part file (path, mtime, size, n_modes) or the
     given body's content hash, and the damping ratio."""
     src = (("body", body.content_hash) if body.content_hash else None) if body is not None else _part_key(case)
-    key = None if src is None else (src, float(case.structure.damping_ratio), bool(full_basis))
+    key = None if src is None else (src, float(case.structure.damping_ratio), bool(full_basis), FREE_FREE_DAMPING)
     if key is not None and key in _PREPARED:
         return _PREPARED[key]
     body = load_structure(case) if body is None else body
@@ -118,7 +126,11 @@ def prepared_structure(case: drop_rig.DropRigCase, body=None, full_basis: bool =
     n_cb = body.n_modes
     if not full_basis:
         body = vertical_subspace(body, A)
-    out = {"structure_only": prepare_flexible_body(body, damping_ratio=case.structure.damping_ratio),
+    prep = prepare_flexible_body(body, damping_ratio=case.structure.damping_ratio)
+    if FREE_FREE_DAMPING:
+        prep = with_free_free_damping(prep, body, case.structure.damping_ratio)
+    stiffening = beam_stiffening(body, load_part(part_path(case))) if case.structure.part else None
+    out = {"structure_only": prep, "stiffening": stiffening,
            "rotation": A, "p_a": p_a, "p_b": p_b, "n_cb_coordinates": n_cb, "body": body}
     if key is not None:
         while len(_PREPARED) >= _PREPARED_MAX:
@@ -148,6 +160,9 @@ def build(case: drop_rig.DropRigCase, body=None, full_basis: bool = False):
     keep = []
     h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=A, velocity_m_s=[0.0, 0.0, -v0],
                           gravity_m_s2=[0.0, 0.0, -g], rotation_parameters="euler_parameters", name="structure")
+    h.extra["stiffening"] = st["stiffening"]
+    if AXIAL_STIFFENING:
+        add_beam_stiffening(mbs, h, st["stiffening"])
     n_gnd = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     m_gnd = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_gnd, coordinate=0))
     # prismatic guide: frame x, y fixed; rotation fixed by holding three Euler parameters (the one of
@@ -222,7 +237,7 @@ def build_model(case: drop_rig.DropRigCase, body=None, full_basis: bool = False)
         runner.check_finite("stroke", t, x3 - x2, case.buffer.air_height_m, DIVERGENCE_HINT)
         chans = drop_rig.channels_from_states(case, t, x1, v1, x3, v3, x2, v2)
         chans["accel"] = data["frame_acc"][:, 3]
-        _add_structure_energy(case, chans, parts["structure_only"], A, t, x1, v1, q, q_t)
+        _add_structure_energy(case, chans, parts["structure_only"], h.extra["stiffening"], A, t, x1, v1, q, q_t)
         chans["end_b_displacement"] = x3
         chans["structure_compression"] = x1 - x3
         return t, chans
@@ -234,7 +249,7 @@ def build_model(case: drop_rig.DropRigCase, body=None, full_basis: bool = False)
                              meta=meta, keep=keep)
 
 
-def _add_structure_energy(case, chans, prep, A, t, x1, v1, q, q_t):
+def _add_structure_energy(case, chans, prep, stiffening, A, t, x1, v1, q, q_t):
     """Kinetic, strain and gravity energy of the structure and its modal damping work (vertical frame motion)."""
     inv = prep.invariants
     g = case.drop.gravity_m_s2
@@ -243,6 +258,8 @@ def _add_structure_energy(case, chans, prep, A, t, x1, v1, q, q_t):
     kinetic = (0.5 * inv.mass_kg * vz**2 + vz * (q_t @ ez_ptpsi)
                + 0.5 * np.einsum("ki,ij,kj->k", q_t, inv.mass_reduced, q_t))
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
+    if AXIAL_STIFFENING:
+        strain = strain + stiffening.energy(q)
     com_up = -x1 + (q @ ez_ptpsi) / inv.mass_kg  # COM height change
     gravity = inv.mass_kg * g * com_up
     if prep.damping_reduced is not None:

@@ -12,6 +12,10 @@ the mode basis', the base and top sections are rigid by the RBE2-like interfaces
 The mass properties are the part's (a uniform tube: CG at mid-length, see the part file), so
 the rigid reference of this model is the rigid model with ``vehicle.cg_from_tip_m``,
 ``vehicle.inertia_*`` of the same tube (:func:`rigid_equivalent_overrides`).
+
+Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``AXIAL_STIFFENING`` adds the
+axial-force term of the tube's centre line, ``FREE_FREE_DAMPING`` puts the modal damping on
+the free-free modes (A/B switches; benchmarks/results/2026-12-25-axial).
 """
 from __future__ import annotations
 
@@ -23,6 +27,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
+from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, truncated_body
 from flexland.engine.exudyn.sealaunch_kernel import KIND_ADAPTER, contact_wrench, kernel_data
 from flexland.errors import UserInputError
@@ -67,6 +72,9 @@ def rigid_equivalent_overrides(body, case) -> dict:
             "vehicle.inertia_zz_kg_m2": float(inertia[2, 2])}
 
 
+# issue axial: module switches for A/B runs (benchmarks/axial_load_check.py)
+AXIAL_STIFFENING = False
+FREE_FREE_DAMPING = False
 RING_NODES = 16   # marker nodes per adapter ring (a marker's cost grows with its node count)
 
 
@@ -106,8 +114,13 @@ def build_flexible(mbs, ground, case, base_origin, gravity, keep: list) -> Flexi
     prep = prepare_flexible_body(body, damping_ratio=case.vehicle.damping_ratio,
                                  output_node_indices=np.unique(np.concatenate(rings)),
                                  interface_names=["end_a", "end_b"])
+    if FREE_FREE_DAMPING:
+        prep = with_free_free_damping(prep, body, case.vehicle.damping_ratio)
     h = add_flexible_body(mbs, prep, position_m=base_origin, gravity_m_s2=gravity, name="vehicle",
                           initial_modal_coordinates=gravity_sag(body, prep, gravity))
+    h.extra["stiffening"] = beam_stiffening(body, part)
+    if AXIAL_STIFFENING:
+        add_beam_stiffening(mbs, h, h.extra["stiffening"])
     cg0, pts, kinds, cpar, motion = kernel_data(case)
     # kernel_data's points are from the Table-2 CG; here from each section's reference point
     cg_h = case.vehicle.cg_height_m()
@@ -197,6 +210,8 @@ def flexible_histories(mbs, fv: FlexibleVehicle, sens, g_m_s2: float) -> dict:
     com_local = inv.center_of_mass_m[None, :] + q @ inv.mPhitTPsi.T / inv.mass_kg
     cg = pos + np.einsum("kij,kj->ki", rot, com_local)
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
+    if AXIAL_STIFFENING:
+        strain = strain + fv.handle.extra["stiffening"].energy(q)
     d = fv.handle.prepared.damping_reduced
     damping_w = np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None else np.zeros(len(q))
     points = {"adapter": [], "pad": [], "pad_centre": []}

@@ -13,6 +13,10 @@ reduced from the part file ``leg.part`` (gmsh -> quadratic tets -> CB, cached by
   and the hub inertia make total mass, COM and inertia about the joint equal the rigid leg's
   (Table 2), so rigid and flexible legs differ by their elasticity only.
 * Modal damping ``leg.damping_ratio``; ``leg.n_modes`` of ``leg.reduction_modes`` cached modes.
+* Second-order terms (issue axial, ``ffrf_stiffening_setup``): :attr:`FlexibleLegFactory.axial_stiffening`
+  adds the axial-force (stress-stiffening) term of the leg's centre line and
+  :attr:`FlexibleLegFactory.free_free_damping` puts the damping on the free-free modes
+  (benchmarks/results/2026-12-25-axial).
 """
 from __future__ import annotations
 
@@ -23,6 +27,7 @@ import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
+from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, truncated_body
 from flexland.engine.exudyn.lander_parts import Part, add_rigid_part
 from flexland.errors import UserInputError
@@ -81,6 +86,10 @@ class FlexibleLegFactory:
     """Builds the three FFRF legs from one reduction."""
 
     case: sysdef.VrdCase
+    # issue axial: the axial-force term of each leg (ffrf.add_axial_stiffening) and the damping on
+    # the free-free modes instead of the modes clamped at the joint. Class attributes (A/B runs).
+    axial_stiffening = False
+    free_free_damping = False
     _prep: dict = dataclasses.field(default_factory=dict)
 
     def prepared(self):
@@ -93,11 +102,14 @@ class FlexibleLegFactory:
             body = truncated_body(full, lg.n_modes, scale)
             prep = prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
                                          interface_names=["end_a", "end_b"])
+            if self.free_free_damping:
+                prep = with_free_free_damping(prep, body, lg.damping_ratio)
             pl = mass_split(self.case, prep.invariants, part.length_m)
             inv = with_frame_payload(prep.invariants, pl["hub_mass_kg"], pl["point_m"],
                                      pl["hub_inertia_kg_m2"])
             prep = dataclasses.replace(prep, invariants=inv)
             self._prep = {"prepared": prep, "payload": pl, "energy_operator": flexible_energy_operator(body),
+                          "stiffening": beam_stiffening(body, part, scale),
                           "p_a": body.interface("end_a").reference_point_m,
                           "p_b": body.interface("end_b").reference_point_m,
                           "frequencies_hz": [float(f) for f in body.fixed_interface_frequencies_hz]}
@@ -115,6 +127,13 @@ class FlexibleLegFactory:
         origin = lay["joint"] - rot @ data["p_a"]
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot, velocity_m_s=velocity,
                               gravity_m_s2=gravity, name=f"leg_{i + 1}")
+        st = data["stiffening"]
+        h.extra["stiffening"] = st
+        stiff_extra = {}
+        if self.axial_stiffening:
+            add_beam_stiffening(mbs, h, st)
+            stiff_extra = {"geometric_stiffness": st.geometric_stiffness, "axial_force_row": st.axial_force_row,
+                           "axial_stiffness_n_m": st.axial_stiffness_n_m}  # U_G in flexible_part_energies
         pl = data["payload"]
         pad = add_rigid_part(mbs, f"pad_{i + 1}", mass_kg=pl["pad_mass_kg"],
                              inertia_kg_m2=pl["pad_inertia_kg_m2"], com_m=lay["pad"], rotation=rot,
@@ -128,4 +147,4 @@ class FlexibleLegFactory:
                     body=h.object_number,
                     extra={"handle": h, "energy_operator": data["energy_operator"],
                            "payload": payload, "frame0": rot, "pad_part": pad,
-                           "frequencies_hz": data["frequencies_hz"]})
+                           "frequencies_hz": data["frequencies_hz"], **stiff_extra})
