@@ -5,14 +5,16 @@ damping sit (frame-clamped or free-free modes)?
     EXUDYN_MODULE=fast python benchmarks/axial_load_check.py OUT.json [SYSTEM ...] [--set SYS:KEY=VALUE ...]
 
 SYSTEM: vrd, lslg, sealaunch (mode 1), sealaunch3 (mode 3), drop_rig (default: all). Per system, in one process, the variants
-``base`` (engine defaults of the linear model: no stiffening, frame-clamped damping), ``stiff``
+``base`` (the linear model: both keys false, whatever the case default), ``stiff``
 (``ffrf.add_axial_stiffening`` via ``ffrf_stiffening_setup``), ``ffd`` (damping on the
-free-free modes) and ``stiff_ffd``, one run each in one process. Per run: CPU time, the headline
+free-free modes) and ``stiff_ffd``, one run each in one process after one discarded warm-up
+smoke run (CB reduction, caches and compiles out of the timings). Per run: CPU time, the headline
 metrics of the system spec, and per FFRF body the axial force history N = r q (+ k_a q^T K_G q / 2
 with the term on; ``BeamStiffening.axial_force``) from a modal-coordinate sensor: peak tension,
 peak compression and their ratios to the weak-plane 3 EI/L^2 and pi^2 EI/L^2.
-The switches are the engines' A/B attributes (``vrd_flexible.FlexibleLegFactory.axial_stiffening``,
-``lslg_flexible.AXIAL_STIFFENING``, ...). Resumes: rows already in OUT.json are kept.
+The switches are the case keys ``<section>.axial_stiffening`` and ``<section>.free_free_damping``
+(leg, leg, vehicle, structure). Resumes: rows already in OUT.json are kept. exudyn itself is only
+touched by the engine (``ffrf_stiffening_setup.RecordedFlexibleBodies``: the modal sensors).
 Not a bench_* module (not run by ``python -m benchmarks``)."""
 import json
 import os
@@ -20,9 +22,7 @@ import sys
 import time
 
 if os.environ.get("EXUDYN_MODULE") == "fast" or os.environ.get("EXP_FAST") == "1":
-    sys.exudynFast = True
-import exudyn as exu  # noqa: E402
-import exudyn.itemInterface as eii  # noqa: E402
+    sys.exudynFast = True  # read by exudyn at its first import (in flexland.engine.exudyn)
 import numpy as np  # noqa: E402
 
 from flexland.analysis.metrics import headline_metrics  # noqa: E402
@@ -30,18 +30,17 @@ from flexland.analysis.runs import simulate  # noqa: E402
 from flexland.case import load_case  # noqa: E402
 from flexland.engine.exudyn import (drop_rig_flexible, lslg_flexible, sealaunch_flexible,  # noqa: E402
                                     vrd_flexible)
+from flexland.engine.exudyn.ffrf_stiffening_setup import RecordedFlexibleBodies  # noqa: E402
 from flexland.systems.registry import system_of  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# system -> (case, engine module that calls add_flexible_body, switch owner, attribute names)
+# system -> (case, engine module that calls add_flexible_body, case section of the two keys)
 SYSTEMS = {
-    "vrd": ("vrd_flat.toml", vrd_flexible, vrd_flexible.FlexibleLegFactory, ("axial_stiffening", "free_free_damping")),
-    "lslg": ("lslg_multibody.toml", lslg_flexible, lslg_flexible, ("AXIAL_STIFFENING", "FREE_FREE_DAMPING")),
-    "sealaunch": ("sealaunch_mode1.toml", sealaunch_flexible, sealaunch_flexible,
-                  ("AXIAL_STIFFENING", "FREE_FREE_DAMPING")),
-    "sealaunch3": ("sealaunch_mode3.toml", sealaunch_flexible, sealaunch_flexible,
-                   ("AXIAL_STIFFENING", "FREE_FREE_DAMPING")),
-    "drop_rig": ("drop_rig.toml", drop_rig_flexible, drop_rig_flexible, ("AXIAL_STIFFENING", "FREE_FREE_DAMPING")),
+    "vrd": ("vrd_flat.toml", vrd_flexible, "leg"),
+    "lslg": ("lslg_multibody.toml", lslg_flexible, "leg"),
+    "sealaunch": ("sealaunch_mode1.toml", sealaunch_flexible, "vehicle"),
+    "sealaunch3": ("sealaunch_mode3.toml", sealaunch_flexible, "vehicle"),
+    "drop_rig": ("drop_rig.toml", drop_rig_flexible, "structure"),
 }
 VARIANTS = {"base": (False, False), "stiff": (True, False), "ffd": (False, True), "stiff_ffd": (True, True)}
 # where each part's ends sit (for the Euler scales quoted with the ratios)
@@ -54,31 +53,7 @@ END_CONDITIONS = {
 }
 
 
-class HandleRecorder:
-    """Wraps a module's ``add_flexible_body``: keeps each handle and adds a modal-coordinate sensor."""
-
-    def __init__(self, module):
-        self.module, self.original, self.bodies = module, module.add_flexible_body, []
-
-    def __enter__(self):
-        def wrapped(mbs, *args, **kwargs):
-            h = self.original(mbs, *args, **kwargs)
-            s = mbs.AddSensor(eii.SensorNode(nodeNumber=h.modal_node, storeInternal=True, writeToFile=False,
-                                             outputVariableType=exu.OutputVariableType.Coordinates))
-            self.bodies.append((h, mbs, s))
-            return h
-        self.module.add_flexible_body = wrapped
-        return self
-
-    def __exit__(self, *exc):
-        self.module.add_flexible_body = self.original
-
-
-def body_axial_forces(h, mbs, sensor, stiffened: bool) -> dict:
-    st = h.extra["stiffening"]
-    q = np.asarray(mbs.GetSensorStoredData(sensor))
-    t, q = q[:, 0], q[:, 1:]
-    n = st.axial_force(q, stiffened)
+def body_axial_forces(t, n, st) -> dict:
     sc = st.euler_scales_n()
     out = {"peak_tension_n": float(n.max()), "t_peak_tension_s": float(t[n.argmax()]),
            "peak_compression_n": float(-n.min()), "t_peak_compression_s": float(t[n.argmin()]),
@@ -90,29 +65,20 @@ def body_axial_forces(h, mbs, sensor, stiffened: bool) -> dict:
 
 
 def run_variant(system: str, stiff: bool, ffd: bool, overrides) -> dict:
-    case_file, module, owner, attrs = SYSTEMS[system]
-    saved = [getattr(owner, a) for a in attrs]
-    for a, v in zip(attrs, (stiff, ffd)):
-        setattr(owner, a, v)
-    try:
-        case = load_case(os.path.join(ROOT, "cases", case_file), list(overrides))
-        with HandleRecorder(module) as rec:
-            c0 = time.process_time()
-            r = simulate(case, "flexible")
-            cpu = time.process_time() - c0
-        hm = headline_metrics(r, system_of(case))
-        bodies = {}
-        for k, (h, mbs, s) in enumerate(rec.bodies):
-            name = mbs.GetObject(h.object_number).get("name") or f"body_{k}"
-            bodies[name] = body_axial_forces(h, mbs, s, stiff)
-        err = r.channels.get("energy_error")
-        return {"cpu_s": cpu, "headline": {k: v for k, v in hm.items() if not k.startswith("time_of")
-                                           and not k.endswith("rise_time_s")},
-                "max_abs_energy_error_j": float(np.max(np.abs(err))) if err is not None else None,
-                "bodies": bodies}
-    finally:
-        for a, v in zip(attrs, saved):
-            setattr(owner, a, v)
+    case_file, module, section = SYSTEMS[system]
+    keys = [f"{section}.axial_stiffening={str(stiff).lower()}", f"{section}.free_free_damping={str(ffd).lower()}"]
+    case = load_case(os.path.join(ROOT, "cases", case_file), list(overrides) + keys)
+    with RecordedFlexibleBodies(module) as rec:
+        c0 = time.process_time()
+        r = simulate(case, "flexible")
+        cpu = time.process_time() - c0
+    hm = headline_metrics(r, system_of(case))
+    bodies = {name: body_axial_forces(t, n, st) for name, (t, n, st) in rec.axial_forces().items()}
+    err = r.channels.get("energy_error")
+    return {"cpu_s": cpu, "keys": keys,
+            "headline": {k: v for k, v in hm.items() if not k.startswith("time_of") and not k.endswith("rise_time_s")},
+            "max_abs_energy_error_j": float(np.max(np.abs(err))) if err is not None else None,
+            "bodies": bodies}
 
 
 def main():
@@ -125,6 +91,10 @@ def main():
         overrides = [s.split(":", 1)[1] for s in sets if s.startswith(system + ":")]
         block = res.setdefault(system, {"case": SYSTEMS[system][0], "overrides": overrides,
                                         "end_conditions": END_CONDITIONS[system], "runs": {}})
+        if any(v not in block["runs"] for v in VARIANTS):  # warm-up: CB reduction, caches, compiles
+            smoke = [f"{k}={v}" for k, v in system_of(load_case(os.path.join(ROOT, "cases", SYSTEMS[system][0])))
+                     .smoke_overrides.items()]
+            run_variant(system, True, True, overrides + smoke)
         for vname, (stiff, ffd) in VARIANTS.items():
             if vname in block["runs"]:
                 continue

@@ -58,6 +58,11 @@ class Vehicle:
     n_modes: int = quantity(6, ge=0, le=40, doc="fixed-interface CB modes of the vehicle part")
     reduction_modes: int = quantity(12, ge=1, le=60, doc="modes computed and cached")
     damping_ratio: float = quantity(0.01, ge=0, lt=1, doc="modal damping of the flexible vehicle")
+    axial_stiffening: bool = quantity(False, doc="flexible model: the axial-force (stress-stiffening) "
+                                      "term of the vehicle's centre line (ffrf_stiffening_setup "
+                                      "and benchmarks/results/2026-12-25-axial)")
+    free_free_damping: bool = quantity(False, doc="flexible model: modal damping on the vehicle's "
+                                       "free-free modes instead of its fixed-interface (CB) modes")
 
     def validate(self) -> str | None:
         if self.cg_from_tip_m >= self.length_m:

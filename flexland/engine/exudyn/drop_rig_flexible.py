@@ -14,9 +14,9 @@ x = -(z - z0).
   the same oleo-pneumatic law as the rigid rig (compiled symbolic by default).
 * Footpad: point mass, vertical only, ground contact law as in the rigid rig.
 * Structural damping: modal, ``structure.damping_ratio`` on every frame-fixed reduced mode.
-* Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``AXIAL_STIFFENING`` adds the
-  axial-force term of the strut's centre line, ``FREE_FREE_DAMPING`` puts the damping on the
-  free-free modes (A/B switches; benchmarks/results/2026-12-25-axial).
+* Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``structure.axial_stiffening``
+  adds the axial-force term of the strut's centre line, ``structure.free_free_damping`` puts the
+  damping on the free-free modes (benchmarks/results/2026-12-25-axial).
 
 Channels are those of the rigid rig; ``accel`` is the carriage (frame) acceleration and the
 energy channels include the structure's kinetic, strain and gravity energy and its modal
@@ -95,9 +95,6 @@ def vertical_subspace(body, A):
     return load_subspace_body(body, {"end_b": [d]}, [d])[0]
 
 
-# issue axial: module switches for A/B runs (benchmarks/axial_load_check.py)
-AXIAL_STIFFENING = False
-FREE_FREE_DAMPING = False
 _PREPARED: dict = {}  # in-process cache of prepared structures (a sweep's samples share one part)
 _PREPARED_MAX = 4
 
@@ -117,7 +114,8 @@ def prepared_structure(case: drop_rig.DropRigCase, body=None, full_basis: bool =
     O(mesh size), the solve is not. Keyed by the part file (path, mtime, size, n_modes) or the
     given body's content hash, and the damping ratio."""
     src = (("body", body.content_hash) if body.content_hash else None) if body is not None else _part_key(case)
-    key = None if src is None else (src, float(case.structure.damping_ratio), bool(full_basis), FREE_FREE_DAMPING)
+    key = None if src is None else (src, float(case.structure.damping_ratio), bool(full_basis),
+                                 bool(case.structure.free_free_damping))
     if key is not None and key in _PREPARED:
         return _PREPARED[key]
     body = load_structure(case) if body is None else body
@@ -127,7 +125,7 @@ def prepared_structure(case: drop_rig.DropRigCase, body=None, full_basis: bool =
     if not full_basis:
         body = vertical_subspace(body, A)
     prep = prepare_flexible_body(body, damping_ratio=case.structure.damping_ratio)
-    if FREE_FREE_DAMPING:
+    if case.structure.free_free_damping:
         prep = with_free_free_damping(prep, body, case.structure.damping_ratio)
     stiffening = beam_stiffening(body, load_part(part_path(case))) if case.structure.part else None
     out = {"structure_only": prep, "stiffening": stiffening,
@@ -161,7 +159,11 @@ def build(case: drop_rig.DropRigCase, body=None, full_basis: bool = False):
     h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=A, velocity_m_s=[0.0, 0.0, -v0],
                           gravity_m_s2=[0.0, 0.0, -g], rotation_parameters="euler_parameters", name="structure")
     h.extra["stiffening"] = st["stiffening"]
-    if AXIAL_STIFFENING:
+    h.extra["axial_stiffening"] = bool(case.structure.axial_stiffening)
+    if case.structure.axial_stiffening:
+        if st["stiffening"] is None:
+            raise UserInputError("key 'structure.axial_stiffening' = true: needs the beam section of "
+                                 "structure.part (none given)")
         add_beam_stiffening(mbs, h, st["stiffening"])
     n_gnd = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     m_gnd = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_gnd, coordinate=0))
@@ -258,7 +260,7 @@ def _add_structure_energy(case, chans, prep, stiffening, A, t, x1, v1, q, q_t):
     kinetic = (0.5 * inv.mass_kg * vz**2 + vz * (q_t @ ez_ptpsi)
                + 0.5 * np.einsum("ki,ij,kj->k", q_t, inv.mass_reduced, q_t))
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
-    if AXIAL_STIFFENING:
+    if case.structure.axial_stiffening:
         strain = strain + stiffening.energy(q)
     com_up = -x1 + (q @ ez_ptpsi) / inv.mass_kg  # COM height change
     gravity = inv.mass_kg * g * com_up

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import exudyn as exu
+import exudyn.itemInterface as eii
 import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_axial_stiffening, axial_stiffening_energy
@@ -101,3 +103,37 @@ def with_free_free_damping(prepared, body, damping_ratio):
     mass_full = flexible_energy_operator(body)[:6 + m, :6 + m]
     return dataclasses.replace(prepared, damping_reduced=free_free_damping_matrix(
         mass_full, prepared.invariants.stiffness_reduced, damping_ratio))
+
+
+class RecordedFlexibleBodies:
+    """Context manager for load checks (``benchmarks/axial_load_check.py``): wraps an engine
+    module's ``add_flexible_body`` so that every FFRF body it adds gets a stored sensor of its
+    modal coordinates; :meth:`axial_forces` then gives each body's axial force history
+    (``BeamStiffening.axial_force``, with the quadratic part when the body has the term on)
+    from ``handle.extra["stiffening"]`` set by the engine."""
+
+    def __init__(self, module):
+        self.module, self.original, self.bodies = module, module.add_flexible_body, []
+
+    def __enter__(self):
+        def wrapped(mbs, *args, **kwargs):
+            h = self.original(mbs, *args, **kwargs)
+            s = mbs.AddSensor(eii.SensorNode(nodeNumber=h.modal_node, storeInternal=True, writeToFile=False,
+                                             outputVariableType=exu.OutputVariableType.Coordinates))
+            self.bodies.append((h, mbs, s))
+            return h
+        self.module.add_flexible_body = wrapped
+        return self
+
+    def __exit__(self, *exc):
+        self.module.add_flexible_body = self.original
+
+    def axial_forces(self) -> dict:
+        """{body name: (t (k,), N (k,), BeamStiffening)} of the bodies added inside the block."""
+        out = {}
+        for k, (h, mbs, sensor) in enumerate(self.bodies):
+            st = h.extra["stiffening"]
+            data = np.asarray(mbs.GetSensorStoredData(sensor))
+            name = mbs.GetObject(h.object_number).get("name") or f"body_{k}"
+            out[name] = (data[:, 0], st.axial_force(data[:, 1:], bool(h.extra.get("axial_stiffening"))), st)
+        return out

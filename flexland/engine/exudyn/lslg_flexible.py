@@ -14,9 +14,9 @@ The body is an ``ObjectFFRFreducedOrder`` whose floating frame is the hinge inte
 airframe by a revolute ``GenericJoint`` on the frame node; the ESA acts on the rigid fit of
 the platen nodes (a third virtual-node set of the restricted basis), the tyre on end_b.
 Modal damping ``leg.damping_ratio`` on all reduced modes. Second-order terms (issue axial,
-``ffrf_stiffening_setup``): ``AXIAL_STIFFENING`` adds the axial-force term of the tube's centre
-line, ``FREE_FREE_DAMPING`` puts the damping on the free-free modes (A/B switches;
-benchmarks/results/2026-12-25-axial).
+``ffrf_stiffening_setup``): ``leg.axial_stiffening`` adds the axial-force term of the tube's
+centre line, ``leg.free_free_damping`` puts the damping on the free-free modes
+(benchmarks/results/2026-12-25-axial).
 
 Channels: those of the rigid multibody model; ``leg_bending_moment`` is the FE internal
 moment at the platen's outboard edge recovered from the modal coordinates
@@ -46,9 +46,6 @@ from flexland.systems import lslg_gear as lg
 # part axes -> global: part x -> global z (up), part y -> -global y, part z (tube axis) -> global x
 PART_TO_GLOBAL = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
 _BODY_CACHE: dict = {}
-# issue axial: module switches for A/B runs (benchmarks/axial_load_check.py)
-AXIAL_STIFFENING = False
-FREE_FREE_DAMPING = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -106,7 +103,7 @@ def build_flexible(case: lg.LslgCase, gm: lg.GearModel, base=None) -> runner.Bui
     esa_itf = Interface("esa", leg.ring_nodes, body.nodes_m[leg.ring_nodes].mean(axis=0))
     rb = restricted_basis(body.nodes_m, body.mode_basis, [body.interface("end_a"), body.interface("end_b"), esa_itf])
     prep = dataclasses.replace(prep, basis=rb)
-    if FREE_FREE_DAMPING:
+    if case.leg.free_free_damping:
         prep = with_free_free_damping(prep, body, case.leg.damping_ratio)
     stiffening = beam_stiffening(body, load_part(lg.part_path(case)))
 
@@ -117,7 +114,8 @@ def build_flexible(case: lg.LslgCase, gm: lg.GearModel, base=None) -> runner.Bui
     h = add_flexible_body(mbs, prep, position_m=[0.0, 0.0, 0.0], rotation_matrix=A, velocity_m_s=[0.0, 0.0, -gm.v0],
                           gravity_m_s2=[0.0, 0.0, -gm.g], rotation_parameters="euler_parameters", name="leg")
     h.extra["stiffening"] = stiffening
-    if AXIAL_STIFFENING:
+    h.extra["axial_stiffening"] = bool(case.leg.axial_stiffening)
+    if case.leg.axial_stiffening:
         add_beam_stiffening(mbs, h, stiffening)
     m_frame = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=h.rigid_node))
     # the joint frame: the part frame at touchdown, carried by the airframe marker (free about
@@ -154,7 +152,7 @@ def build_flexible(case: lg.LslgCase, gm: lg.GearModel, base=None) -> runner.Bui
         com_local = (leg.first_moment[None, :] + q @ leg.first_moment_modes.T) / leg.mass_kg
         z_com = D["f_pos"][:, 3] + np.einsum("kj,kj->k", R[:, 2, :], com_local)
         pot = leg.mass_kg * gm.g * (z_com - z_com[0]) + 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
-        if AXIAL_STIFFENING:
+        if case.leg.axial_stiffening:
             pot = pot + stiffening.energy(q)
         if damping is not None:
             diss = lg._cumtrapz(t, np.einsum("ki,ij,kj->k", q_t, damping, q_t))

@@ -13,9 +13,9 @@ The mass properties are the part's (a uniform tube: CG at mid-length, see the pa
 the rigid reference of this model is the rigid model with ``vehicle.cg_from_tip_m``,
 ``vehicle.inertia_*`` of the same tube (:func:`rigid_equivalent_overrides`).
 
-Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``AXIAL_STIFFENING`` adds the
-axial-force term of the tube's centre line, ``FREE_FREE_DAMPING`` puts the modal damping on
-the free-free modes (A/B switches; benchmarks/results/2026-12-25-axial).
+Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``vehicle.axial_stiffening`` adds
+the axial-force term of the tube's centre line, ``vehicle.free_free_damping`` puts the modal
+damping on the free-free modes (benchmarks/results/2026-12-25-axial).
 """
 from __future__ import annotations
 
@@ -33,7 +33,6 @@ from flexland.engine.exudyn.sealaunch_kernel import KIND_ADAPTER, contact_wrench
 from flexland.errors import UserInputError
 from flexland.fem.cache import build_reduced_body
 from flexland.fem.part import load_part
-from flexland.systems import sealaunch as sysdef
 
 
 def vehicle_part(case):
@@ -72,9 +71,6 @@ def rigid_equivalent_overrides(body, case) -> dict:
             "vehicle.inertia_zz_kg_m2": float(inertia[2, 2])}
 
 
-# issue axial: module switches for A/B runs (benchmarks/axial_load_check.py)
-AXIAL_STIFFENING = False
-FREE_FREE_DAMPING = False
 RING_NODES = 16   # marker nodes per adapter ring (a marker's cost grows with its node count)
 
 
@@ -114,12 +110,13 @@ def build_flexible(mbs, ground, case, base_origin, gravity, keep: list) -> Flexi
     prep = prepare_flexible_body(body, damping_ratio=case.vehicle.damping_ratio,
                                  output_node_indices=np.unique(np.concatenate(rings)),
                                  interface_names=["end_a", "end_b"])
-    if FREE_FREE_DAMPING:
+    if case.vehicle.free_free_damping:
         prep = with_free_free_damping(prep, body, case.vehicle.damping_ratio)
     h = add_flexible_body(mbs, prep, position_m=base_origin, gravity_m_s2=gravity, name="vehicle",
                           initial_modal_coordinates=gravity_sag(body, prep, gravity))
     h.extra["stiffening"] = beam_stiffening(body, part)
-    if AXIAL_STIFFENING:
+    h.extra["axial_stiffening"] = bool(case.vehicle.axial_stiffening)
+    if case.vehicle.axial_stiffening:
         add_beam_stiffening(mbs, h, h.extra["stiffening"])
     cg0, pts, kinds, cpar, motion = kernel_data(case)
     # kernel_data's points are from the Table-2 CG; here from each section's reference point
@@ -210,7 +207,7 @@ def flexible_histories(mbs, fv: FlexibleVehicle, sens, g_m_s2: float) -> dict:
     com_local = inv.center_of_mass_m[None, :] + q @ inv.mPhitTPsi.T / inv.mass_kg
     cg = pos + np.einsum("kij,kj->ki", rot, com_local)
     strain = 0.5 * np.einsum("ki,ij,kj->k", q, inv.stiffness_reduced, q)
-    if AXIAL_STIFFENING:
+    if fv.handle.extra["axial_stiffening"]:
         strain = strain + fv.handle.extra["stiffening"].energy(q)
     d = fv.handle.prepared.damping_reduced
     damping_w = np.einsum("ki,ij,kj->k", q_t, d, q_t) if d is not None else np.zeros(len(q))

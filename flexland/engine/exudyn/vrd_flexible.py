@@ -13,10 +13,9 @@ reduced from the part file ``leg.part`` (gmsh -> quadratic tets -> CB, cached by
   and the hub inertia make total mass, COM and inertia about the joint equal the rigid leg's
   (Table 2), so rigid and flexible legs differ by their elasticity only.
 * Modal damping ``leg.damping_ratio``; ``leg.n_modes`` of ``leg.reduction_modes`` cached modes.
-* Second-order terms (issue axial, ``ffrf_stiffening_setup``): :attr:`FlexibleLegFactory.axial_stiffening`
-  adds the axial-force (stress-stiffening) term of the leg's centre line and
-  :attr:`FlexibleLegFactory.free_free_damping` puts the damping on the free-free modes
-  (benchmarks/results/2026-12-25-axial).
+* Second-order terms (issue axial, ``ffrf_stiffening_setup``): ``leg.axial_stiffening`` adds
+  the axial-force (stress-stiffening) term of each leg's centre line and ``leg.free_free_damping``
+  puts the damping on the free-free modes (benchmarks/results/2026-12-25-axial).
 """
 from __future__ import annotations
 
@@ -86,10 +85,6 @@ class FlexibleLegFactory:
     """Builds the three FFRF legs from one reduction."""
 
     case: sysdef.VrdCase
-    # issue axial: the axial-force term of each leg (ffrf.add_axial_stiffening) and the damping on
-    # the free-free modes instead of the modes clamped at the joint. Class attributes (A/B runs).
-    axial_stiffening = False
-    free_free_damping = False
     _prep: dict = dataclasses.field(default_factory=dict)
 
     def prepared(self):
@@ -102,7 +97,7 @@ class FlexibleLegFactory:
             body = truncated_body(full, lg.n_modes, scale)
             prep = prepare_flexible_body(body, damping_ratio=lg.damping_ratio,
                                          interface_names=["end_a", "end_b"])
-            if self.free_free_damping:
+            if lg.free_free_damping:
                 prep = with_free_free_damping(prep, body, lg.damping_ratio)
             pl = mass_split(self.case, prep.invariants, part.length_m)
             inv = with_frame_payload(prep.invariants, pl["hub_mass_kg"], pl["point_m"],
@@ -129,8 +124,9 @@ class FlexibleLegFactory:
                               gravity_m_s2=gravity, name=f"leg_{i + 1}")
         st = data["stiffening"]
         h.extra["stiffening"] = st
+        h.extra["axial_stiffening"] = bool(self.case.leg.axial_stiffening)
         stiff_extra = {}
-        if self.axial_stiffening:
+        if self.case.leg.axial_stiffening:
             add_beam_stiffening(mbs, h, st)
             stiff_extra = {"geometric_stiffness": st.geometric_stiffness, "axial_force_row": st.axial_force_row,
                            "axial_stiffness_n_m": st.axial_stiffness_n_m}  # U_G in flexible_part_energies
