@@ -3,12 +3,13 @@ axial-force (stress-stiffening) term of the rocket lander's legs, and where does
 damping sit (frame-clamped or free-free modes)?
 
     EXUDYN_MODULE=fast python benchmarks/axial_load_check.py OUT.json [SYSTEM ...] [--set SYS:KEY=VALUE ...]
+    python benchmarks/axial_load_check.py --summary OUT.json     # the README tables (markdown)
 
 SYSTEM: vrd, lslg, sealaunch (mode 1), sealaunch3 (mode 3), drop_rig (default: all). Per system, in one process, the variants
 ``base`` (the linear model: both keys false, whatever the case default), ``stiff``
 (``ffrf.add_axial_stiffening`` via ``ffrf_stiffening_setup``), ``ffd`` (damping on the
-free-free modes) and ``stiff_ffd``, one run each in one process after one discarded warm-up
-smoke run (CB reduction, caches and compiles out of the timings). Per run: CPU time, the headline
+free-free modes) and ``stiff_ffd``, one run each in one process after two discarded warm-up
+smoke runs (base, stiff_ffd: CB reduction, caches and compiles out of the timings). Per run: CPU time, the headline
 metrics of the system spec, and per FFRF body the axial force history N = r q (+ k_a q^T K_G q / 2
 with the term on; ``BeamStiffening.axial_force``) from a modal-coordinate sensor: peak tension,
 peak compression and their ratios to the weak-plane 3 EI/L^2 and pi^2 EI/L^2.
@@ -81,8 +82,46 @@ def run_variant(system: str, stiff: bool, ffd: bool, overrides) -> dict:
             "bodies": bodies}
 
 
+def _pct(a, b):
+    return 100.0 * (a / b - 1.0) if b else float("nan")
+
+
+def summary(res: dict) -> str:
+    """Markdown tables of OUT.json: axial loads vs the Euler scales (base run), and the change of
+    every headline peak by the term (``stiff`` vs ``base``), by free-free damping (``ffd`` vs
+    ``base``) and by both, with the CPU ratios."""
+    lines = ["| system | body | L m | pi^2 EI/L^2 N | peak tension N | peak compression N | max abs N / (3 EI/L^2)"
+             " | max abs N / (pi^2 EI/L^2) |", "|" + "---|" * 8]
+    for system, block in res.items():
+        base = block["runs"].get("base", {})
+        for body, b in base.get("bodies", {}).items():
+            lines.append(f"| {system} | {body} | {b['length_m']:.4g} | {b['pi2_ei_l2_n']:.4g} | {b['peak_tension_n']:.4g}"
+                         f" | {b['peak_compression_n']:.4g} | {b['n_over_3ei_l2']:.3g} | {b['n_over_pi2_ei_l2']:.3g} |")
+    lines += ["", "| system | headline peak | base | stiff % | ffd % | stiff_ffd % |", "|" + "---|" * 6]
+    cpu = ["", "| system | CPU base s | stiff / base | ffd / base | stiff_ffd / base | max abs energy error J"
+           " (base, stiff) |", "|" + "---|" * 6]
+    for system, block in res.items():
+        runs = block["runs"]
+        base = runs.get("base", {})
+        if "headline" not in base:
+            continue
+        for k, v in base["headline"].items():
+            cells = [f"{_pct(runs[n]['headline'][k], v):+.3f}" if "headline" in runs.get(n, {}) else
+                     runs.get(n, {}).get("error", "-")[:40] for n in ("stiff", "ffd", "stiff_ffd")]
+            lines.append(f"| {system} | {k} | {v:.5g} | " + " | ".join(cells) + " |")
+        ratios = [f"{runs[n]['cpu_s'] / base['cpu_s']:.2f}" if "cpu_s" in runs.get(n, {}) else "-"
+                  for n in ("stiff", "ffd", "stiff_ffd")]
+        errs = [runs.get(n, {}).get("max_abs_energy_error_j") for n in ("base", "stiff")]
+        cpu.append(f"| {system} | {base['cpu_s']:.3g} | " + " | ".join(ratios) + " | "
+                   + ", ".join("-" if e is None else f"{e:.3g}" for e in errs) + " |")
+    return "\n".join(lines + cpu) + "\n"
+
+
 def main():
     args = sys.argv[1:]
+    if args[:1] == ["--summary"]:
+        print(summary(json.load(open(args[1]))), end="")
+        return
     out = args.pop(0)
     sets = [args[i + 1] for i, a in enumerate(args) if a == "--set"]
     names = [a for i, a in enumerate(args) if a != "--set" and (i == 0 or args[i - 1] != "--set")] or list(SYSTEMS)
@@ -94,7 +133,8 @@ def main():
         if any(v not in block["runs"] for v in VARIANTS):  # warm-up: CB reduction, caches, compiles
             smoke = [f"{k}={v}" for k, v in system_of(load_case(os.path.join(ROOT, "cases", SYSTEMS[system][0])))
                      .smoke_overrides.items()]
-            run_variant(system, True, True, overrides + smoke)
+            for stiff, ffd in ((False, False), (True, True)):  # both in-process prepared-body entries
+                run_variant(system, stiff, ffd, overrides + smoke)
         for vname, (stiff, ffd) in VARIANTS.items():
             if vname in block["runs"]:
                 continue
