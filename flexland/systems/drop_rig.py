@@ -53,8 +53,10 @@ class Structure:
     part: str = quantity("", doc="part file of the flexible structure (--model flexible)")
     n_modes: int = quantity(8, ge=0, le=200, doc="fixed-interface CB modes of that part")
     axial_stiffening: bool = quantity(False, doc="flexible model: the axial-force (stress-stiffening) "
-                                      "term of the structure's centre line (ffrf_stiffening_setup "
-                                      "and benchmarks/results/2026-12-25-axial)")
+                                      "term of the structure's centre line (ffrf_stiffening_setup). "
+                                      "Default off: the peak compression is 2.1 % of pi^2 EI/L^2 and the "
+                                      "term moves no peak by more than 1e-8 (vertical subspace: no lateral "
+                                      "modes; benchmarks/results/2026-12-25-axial)")
     free_free_damping: bool = quantity(False, doc="flexible model: modal damping on the structure's "
                                        "free-free modes instead of its fixed-interface (CB) modes")
 

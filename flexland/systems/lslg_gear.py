@@ -193,9 +193,11 @@ class Leg:
     part: str = quantity("", doc="part file of the tube, hinge (end_a) to axle (end_b)")
     n_modes: int = quantity(8, ge=0, le=100, doc="fixed-interface CB modes (--model flexible)")
     damping_ratio: float = quantity(0.02, ge=0, lt=1, doc="modal damping of the tube (flexible)")
-    axial_stiffening: bool = quantity(False, doc="flexible model: the axial-force (stress-stiffening) "
-                                      "term of the tube's centre line (ffrf_stiffening_setup "
-                                      "and benchmarks/results/2026-12-25-axial)")
+    axial_stiffening: bool = quantity(True, doc="flexible model: the axial-force (stress-stiffening) "
+                                      "term of the tube's centre line (ffrf_stiffening_setup). Default "
+                                      "on: the lever's peak tension is only 0.4 % of pi^2 EI/L^2 but the "
+                                      "term lowers peak_leg_stress_pa by 1.1 % (benchmarks/results/"
+                                      "2026-12-25-axial)")
     free_free_damping: bool = quantity(False, doc="flexible model: modal damping on the tube's "
                                        "free-free modes instead of its fixed-interface (CB) modes")
     platen_length_m: float = quantity(0.128, gt=0, lt=1,

@@ -59,8 +59,9 @@ class Vehicle:
     reduction_modes: int = quantity(12, ge=1, le=60, doc="modes computed and cached")
     damping_ratio: float = quantity(0.01, ge=0, lt=1, doc="modal damping of the flexible vehicle")
     axial_stiffening: bool = quantity(False, doc="flexible model: the axial-force (stress-stiffening) "
-                                      "term of the vehicle's centre line (ffrf_stiffening_setup "
-                                      "and benchmarks/results/2026-12-25-axial)")
+                                      "term of the vehicle's centre line (ffrf_stiffening_setup). Default "
+                                      "off: the peak compression is 0.8 % of pi^2 EI/L^2 and the term "
+                                      "moves the peaks < 0.4 % (benchmarks/results/2026-12-25-axial)")
     free_free_damping: bool = quantity(False, doc="flexible model: modal damping on the vehicle's "
                                        "free-free modes instead of its fixed-interface (CB) modes")
 

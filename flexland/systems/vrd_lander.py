@@ -100,9 +100,11 @@ class Leg:
     n_modes: int = quantity(6, ge=0, le=24, doc="fixed-interface CB modes of the leg part")
     reduction_modes: int = quantity(12, ge=1, le=40, doc="CB modes computed and cached")
     damping_ratio: float = quantity(0.02, ge=0, lt=1, doc="modal damping of the flexible leg")
-    axial_stiffening: bool = quantity(False, doc="flexible model: the axial-force (stress-stiffening) "
-                                      "term of the leg's centre line (ffrf_stiffening_setup "
-                                      "and benchmarks/results/2026-12-25-axial)")
+    axial_stiffening: bool = quantity(True, doc="flexible model: the axial-force (stress-stiffening) "
+                                      "term of the leg's centre line (ffrf_stiffening_setup). Default "
+                                      "on: the PLA leg's peak compression is 0.53 pi^2 EI/L^2 and the "
+                                      "term moves the headline peaks by up to 7.9 % "
+                                      "(benchmarks/results/2026-12-25-axial)")
     free_free_damping: bool = quantity(False, doc="flexible model: modal damping on the leg's "
                                        "free-free modes instead of its fixed-interface (CB) modes")
 
