@@ -72,7 +72,8 @@ def add_axial_stiffening_block(mbs, terms, analytic_jacobian: bool | None = None
         analytic_jacobian = ffrf.AXIAL_STIFFENING_JACOBIAN
     extra = {"jacobianUserFunction": jacobian} if analytic_jacobian else {}
     # no massMatrix: a zero dense (n x n) matrix (144 x 144 on the lander) is added entry by entry
-    # into the system mass matrix at every Newton iteration (0.03 s lander -20 % CPU, exact)
+    # into the system mass matrix at every Newton iteration (+22 us of 67 per evaluation, ~4 % of
+    # a 0.5 s lander run; exact: benchmarks/results/2026-12-25-perf5/micro_0.03s_fast.json)
     if zero_mass_matrix:
         n = sum(h.n_modes for h, _, _, _ in terms)
         extra["massMatrix"] = np.zeros((n, n))
