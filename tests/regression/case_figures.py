@@ -36,12 +36,15 @@ from tests.conftest import coarse_part_overrides
 REPO = Path(__file__).resolve().parents[2]
 CASES = REPO / "cases"
 EXPECTED = CASES / "expected"
-# Rigid models are bit-reproducible (tolerance 1e-9). Flexible ones are not: a fresh gmsh mesh
+# Rigid models are bit-reproducible within one installed environment, not across fresh installs:
+# the same code (b4b10b4) in a venv rebuilt from PyPI on 2026-12-25 moved the lander's rigid peaks
+# by up to 3.9e-7 (rlv_*_uncalibrated, stick-slip footpads amplify round-off of other numpy /
+# scipy builds), so rigid runs get 1e-5 - still far below any physics change. Flexible ones are not: a fresh gmsh mesh
 # and PARDISO reduction of the same part differ by ~1e-10 m in node positions and ~5e-8 in
 # the mode basis (measured, two fresh reductions of the coarse lander strut), and the lander's
 # stick-slip footpad with adaptive steps amplifies that to 2e-4 in the sea case's peak strut
 # load (measured, two runs). 2e-3 still catches any real physics change.
-REL_TOLERANCE = {"rigid": 1e-9}
+REL_TOLERANCE = {"rigid": 1e-5}
 FLEXIBLE_REL_TOLERANCE = 2e-3
 COARSE_FACTOR = 2.0
 
@@ -113,9 +116,9 @@ def _friction_surface_figures(out: Path) -> dict:
 
 # script -> (arguments after the script path, figures from its --out folder, tolerance)
 SCRIPTS = {
-    "rlv_table2.py": (["--smoke"], _table2_figures, 1e-9),
+    "rlv_table2.py": (["--smoke"], _table2_figures, REL_TOLERANCE["rigid"]),
     "studies/drop_rig_friction_surface.py": (["--num", "4", "--workers", "2"],
-                                             _friction_surface_figures, 1e-9),
+                                             _friction_surface_figures, REL_TOLERANCE["rigid"]),
 }
 
 
