@@ -38,12 +38,14 @@ def set_path(obj, key, value):
     setattr(obj, parts[-1], value)
 
 
-def run_variant(v: dict) -> dict:
+def build_variant(v: dict, t_end: float | None = None):
+    """(built model, case, model name) of variant ``v``: factory attributes set, the case with
+    its overrides, the solver settings of ``solver`` / ``solver_as_flexible`` applied."""
     for k, val in {**FACTORY_DEFAULTS, **v.get("factory", {})}.items():
         setattr(lander_flexible.FlexibleLegFactory, k, val)
-    case = load_case(v.get("case", CASE), [f"simulation.end_time_s={v.get('t_end', 0.5)}", *v.get("set", [])])
+    t_end = v.get("t_end", 0.5) if t_end is None else t_end
+    case = load_case(v.get("case", CASE), [f"simulation.end_time_s={t_end}", *v.get("set", [])])
     model = v.get("model", "flexible")
-    c0 = time.process_time()
     built = rlv_lander.build_model(case, model)
     base = built.configure
 
@@ -54,6 +56,12 @@ def run_variant(v: dict) -> dict:
         for k, val in v.get("solver", {}).items():
             set_path(settings, k, val)
     built.configure = configure
+    return built, case, model
+
+
+def run_variant(v: dict) -> dict:
+    c0 = time.process_time()
+    built, case, model = build_variant(v)
     r = runner.run(built, case, model)
     cpu = time.process_time() - c0
     impact = 0.5 * case.vehicle.total_mass_kg * case.touchdown.vertical_velocity_m_s**2

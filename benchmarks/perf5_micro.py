@@ -20,26 +20,12 @@ if os.environ.get("EXP_FAST") == "1":
     sys.exudynFast = True
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from benchmarks.lander_ab import CASE, FACTORY_DEFAULTS, set_path  # noqa: E402
-from flexland.case import load_case  # noqa: E402
-from flexland.engine.exudyn import lander_flexible, rlv_lander, runner  # noqa: E402
+from benchmarks.lander_ab import build_variant  # noqa: E402
+from flexland.engine.exudyn import runner  # noqa: E402
 
 
 def build(v: dict, t_end: float):
-    for k, val in {**FACTORY_DEFAULTS, **v.get("factory", {})}.items():
-        setattr(lander_flexible.FlexibleLegFactory, k, val)
-    case = load_case(CASE, [f"simulation.end_time_s={t_end}", *v.get("set", [])])
-    model = v.get("model", "flexible")
-    built = rlv_lander.build_model(case, model)
-    base = built.configure
-
-    def configure(settings):
-        base(settings)
-        if v.get("solver_as_flexible"):
-            rlv_lander.configure_flexible_solver(settings, case.leg.flexible_newton_max_iterations)
-        for k, val in v.get("solver", {}).items():
-            set_path(settings, k, val)
-    built.configure = configure
+    built, case, model = build_variant(v, t_end)
     runner.run(built, case, model)
     return built
 
