@@ -141,7 +141,9 @@ def markdown(doc, paper) -> str:
              f"Wall time {doc['wall_time_s'] / 60:.1f} min."]
     if "flexible_rerun" in doc:
         lines.append(f"Flexible predictions rerun at these committed fits (no refit): "
-                     f"`{doc['flexible_rerun']['command']}`, {doc['flexible_rerun']['wall_time_s'] / 60:.1f} min.")
+                     f"`{doc['flexible_rerun']['command']}`, {doc['flexible_rerun']['wall_time_s'] / 60:.1f} min"
+                     f" ({doc['flexible_rerun'].get('date_utc', 'date not recorded')}, "
+                     f"{doc['flexible_rerun']['workers']} worker(s)).")
     lines += [""]
     lines += [
              "## Knobs", "", "| knob | bounds | meaning | why these bounds |", "|---|---|---|---|"]
@@ -309,5 +311,6 @@ def rerun_flexible(args, paper) -> int:
     doc["flexible_rerun"] = {"command": f"python cases/studies/rlv_loo.py --set {args.set} --flexible-only"
                                         + (" --smoke" if args.smoke else "") + f" --out {args.out}",
                              "wall_time_s": time.time() - t0, "workers": args.workers,
+                             "date_utc": time.strftime("%Y-%m-%d", time.gmtime()),
                              "exudyn_module": os.environ.get("EXUDYN_MODULE", "")}
     return write_outputs(doc, paper, out)
