@@ -34,7 +34,7 @@ import numpy as np
 from flexland.engine.exudyn import runner
 from flexland.engine.exudyn.ffrf import add_flexible_body, load_subspace_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
-from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
+from flexland.engine.exudyn.ffrf_stiffening_setup import attach_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.symbolic_ops import coordinate_spring_force_function
 from flexland.errors import UserInputError
 from flexland.fem.cache import build_reduced_body
@@ -158,13 +158,10 @@ def build(case: drop_rig.DropRigCase, body=None, full_basis: bool = False):
     keep = []
     h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=A, velocity_m_s=[0.0, 0.0, -v0],
                           gravity_m_s2=[0.0, 0.0, -g], rotation_parameters="euler_parameters", name="structure")
-    h.extra["stiffening"] = st["stiffening"]
-    h.extra["axial_stiffening"] = bool(case.structure.axial_stiffening)
-    if case.structure.axial_stiffening:
-        if st["stiffening"] is None:
-            raise UserInputError("key 'structure.axial_stiffening' = true: needs the beam section of "
-                                 "structure.part (none given)")
-        add_beam_stiffening(mbs, h, st["stiffening"])
+    if case.structure.axial_stiffening and st["stiffening"] is None:
+        raise UserInputError("key 'structure.axial_stiffening' = true: needs the beam section of "
+                             "structure.part (none given)")
+    attach_beam_stiffening(mbs, h, st["stiffening"], case.structure.axial_stiffening)
     n_gnd = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     m_gnd = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=n_gnd, coordinate=0))
     # prismatic guide: frame x, y fixed; rotation fixed by holding three Euler parameters (the one of

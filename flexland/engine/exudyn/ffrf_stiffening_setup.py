@@ -93,6 +93,16 @@ def add_beam_stiffening(mbs, handle, stiffening: BeamStiffening) -> int:
                                 stiffening.axial_stiffness_n_m)
 
 
+def attach_beam_stiffening(mbs, handle, stiffening: BeamStiffening | None, enabled: bool) -> None:
+    """Record ``stiffening`` and the switch on the FFRF body's handle (``extra["stiffening"]``,
+    ``extra["axial_stiffening"]``: read by energy channels and ``RecordedFlexibleBodies``) and add
+    the term when ``enabled``."""
+    handle.extra["stiffening"] = stiffening
+    handle.extra["axial_stiffening"] = bool(enabled)
+    if enabled:
+        add_beam_stiffening(mbs, handle, stiffening)
+
+
 def with_free_free_damping(prepared, body, damping_ratio):
     """``prepared`` (``ffrf.PreparedFlexibleBody``) with its modal damping on the body's
     free-free elastic modes (mass of the FE part alone, as Adams damps an MNF's modes) instead

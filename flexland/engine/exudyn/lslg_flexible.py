@@ -35,7 +35,7 @@ import numpy as np
 from flexland.engine.exudyn import lslg_tube, runner
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import restricted_basis
-from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
+from flexland.engine.exudyn.ffrf_stiffening_setup import attach_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.lslg_gear import (DIVERGENCE_HINT, ESA_LINE_M, OV, TYRE_LINE_M, _data, _sensor_node,
                                               add_airframe, add_esa_and_tyre, multibody_channels)
 from flexland.errors import UserInputError
@@ -113,10 +113,7 @@ def build_flexible(case: lg.LslgCase, gm: lg.GearModel, base=None) -> runner.Bui
     af = add_airframe(mbs, gm)
     h = add_flexible_body(mbs, prep, position_m=[0.0, 0.0, 0.0], rotation_matrix=A, velocity_m_s=[0.0, 0.0, -gm.v0],
                           gravity_m_s2=[0.0, 0.0, -gm.g], rotation_parameters="euler_parameters", name="leg")
-    h.extra["stiffening"] = stiffening
-    h.extra["axial_stiffening"] = bool(case.leg.axial_stiffening)
-    if case.leg.axial_stiffening:
-        add_beam_stiffening(mbs, h, stiffening)
+    attach_beam_stiffening(mbs, h, stiffening, case.leg.axial_stiffening)
     m_frame = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=h.rigid_node))
     # the joint frame: the part frame at touchdown, carried by the airframe marker (free about
     # part y = global -y, i.e. the lever's pitch)

@@ -27,7 +27,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
-from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
+from flexland.engine.exudyn.ffrf_stiffening_setup import attach_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, truncated_body
 from flexland.engine.exudyn.sealaunch_kernel import KIND_ADAPTER, contact_wrench, kernel_data
 from flexland.errors import UserInputError
@@ -114,10 +114,7 @@ def build_flexible(mbs, ground, case, base_origin, gravity, keep: list) -> Flexi
         prep = with_free_free_damping(prep, body, case.vehicle.damping_ratio)
     h = add_flexible_body(mbs, prep, position_m=base_origin, gravity_m_s2=gravity, name="vehicle",
                           initial_modal_coordinates=gravity_sag(body, prep, gravity))
-    h.extra["stiffening"] = beam_stiffening(body, part)
-    h.extra["axial_stiffening"] = bool(case.vehicle.axial_stiffening)
-    if case.vehicle.axial_stiffening:
-        add_beam_stiffening(mbs, h, h.extra["stiffening"])
+    attach_beam_stiffening(mbs, h, beam_stiffening(body, part), case.vehicle.axial_stiffening)
     cg0, pts, kinds, cpar, motion = kernel_data(case)
     # kernel_data's points are from the Table-2 CG; here from each section's reference point
     cg_h = case.vehicle.cg_height_m()

@@ -26,7 +26,7 @@ import numpy as np
 
 from flexland.engine.exudyn.ffrf import add_flexible_body, prepare_flexible_body
 from flexland.engine.exudyn.ffrf_invariants import with_frame_payload
-from flexland.engine.exudyn.ffrf_stiffening_setup import add_beam_stiffening, beam_stiffening, with_free_free_damping
+from flexland.engine.exudyn.ffrf_stiffening_setup import attach_beam_stiffening, beam_stiffening, with_free_free_damping
 from flexland.engine.exudyn.lander_flexible import flexible_energy_operator, truncated_body
 from flexland.engine.exudyn.lander_parts import Part, add_rigid_part
 from flexland.errors import UserInputError
@@ -123,11 +123,9 @@ class FlexibleLegFactory:
         h = add_flexible_body(mbs, prep, position_m=origin, rotation_matrix=rot, velocity_m_s=velocity,
                               gravity_m_s2=gravity, name=f"leg_{i + 1}")
         st = data["stiffening"]
-        h.extra["stiffening"] = st
-        h.extra["axial_stiffening"] = bool(self.case.leg.axial_stiffening)
+        attach_beam_stiffening(mbs, h, st, self.case.leg.axial_stiffening)
         stiff_extra = {}
         if self.case.leg.axial_stiffening:
-            add_beam_stiffening(mbs, h, st)
             stiff_extra = {"geometric_stiffness": st.geometric_stiffness, "axial_force_row": st.axial_force_row,
                            "axial_stiffness_n_m": st.axial_stiffness_n_m}  # U_G in flexible_part_energies
         pl = data["payload"]
