@@ -44,10 +44,11 @@ CALIBRATION_SEEDS = tuple(range(100, 130))
 # session 5b 400-405 / 400-415 / 400-429 -> 5000-5054 / 900-915 / 2400-2429; the null calibration
 # 100-129). Session 5c: scenario 500-505 / 500-515 / 500-529 -> campaign 6000-6054 / 1100-1115 /
 # 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015).
-# Session 6: scenario 600-605 / 600-615 / 600-629 -> campaign 7000-7054 / 1200-1215 / 2600-2629
-STUDY_SINGLE_SEEDS = tuple(range(600, 606))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(600, 616))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(600, 630))
+# Session 6: scenario 600-605 / 600-615 / 600-629 -> campaign 7000-7054 / 1200-1215 / 2600-2629.
+# Session 7: scenario 700-705 / 700-715 / 700-729 -> campaign 8000-8054 / 1300-1315 / 2700-2729
+STUDY_SINGLE_SEEDS = tuple(range(700, 706))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(700, 716))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(700, 730))
 SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 600, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
@@ -65,8 +66,10 @@ def _load() -> float:
 
 
 def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RECORD_S,
-                 sizing: dict | None = None, workers: int = 2, partners: str = "all") -> dict:
-    """``sizing``: the effect SNRs of a sized scenario (then not recomputed here)."""
+                 sizing: dict | None = None, workers: int = 2, partners: str = "all",
+                 pair_order: str | None = None) -> dict:
+    """``sizing``: the effect SNRs of a sized scenario (then not recomputed here);
+    ``pair_order``: diagnose's pair order rule (None: its default)."""
     if sizing is None:
         d, snr = build(scn, Path(tmp) / scn.name, seed, n_runs, record_s, with_snr=True)
     else:
@@ -74,7 +77,8 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
         snr = (min(sizing["snr"].values()) if scn.secondary else sizing["snr"]["all"]) if scn.expected else 0.0
     t0 = time.perf_counter()
     try:
-        doc = diagnose(d, None, workers=workers, report=False, quiet=True, partners=partners)
+        doc = diagnose(d, None, workers=workers, report=False, quiet=True, partners=partners,
+                       **({"pair_order": pair_order} if pair_order else {}))
     except Exception as exc:  # a crash is a result of the study, not the end of it
         return {"sizing": sizing, "truth": scn.truth, "workers": workers, "scenario": scn.name, "seed": seed, "expected": scn.expected, "secondary": scn.secondary,
                 "form": scn.form, "snr_weakest_run": snr, "named": "error", "named_form": None,

@@ -58,6 +58,9 @@ def markdown(doc: dict) -> str:
         *([f"| the same rows in the BIC order (order rule undone; exact) | top-1 {s['bic_order']['top1_correct']}/"
            f"{len(eff)}, secondary 2nd {s['bic_order']['secondary_second_count']}/{len(two)} | |"]
           if "bic_order" in s else []),
+        *[f"| the same rows in the {alt['rule']} order (recorded for every supported pair; exact) | top-1 "
+           f"{alt['top1_correct']}/{len(eff)}, secondary 2nd {alt['secondary_second_count']}/{len(two)} | |"
+          for alt in (s.get("validate_order"), s.get("effect_order")) if alt],
         f"| weakest effect (SNR, weakest run) | {s['snr_weakest_min']:.1f} | ≥ 5 by design |",
         f"| effects that did not reach 5σ within {MAX_DRAWS} draws | "
         f"{', '.join(s['sizing_draws']['not_reached']) or 'none'} | |",

@@ -34,7 +34,7 @@ OUT = RESULTS / "diagnose" / "route_counterfactual.json"
 OUT6 = RESULTS / "diagnose" / "route_session6_no_route.json"
 # rows file suffix and campaign seed offsets (single +10s+i, two +s, null +s) per study
 SESSIONS = {"5a": ("_session5a", 1000, 500, 2000), "5b": ("_session5b", 1000, 500, 2000),
-            "5c": ("_session5c", 1000, 600, 2000), "6": ("", 1000, 600, 2000)}
+            "5c": ("_session5c", 1000, 600, 2000), "6": ("_session6", 1000, 600, 2000)}
 OLD = ("5a", "5b", "5c")
 
 

@@ -95,6 +95,27 @@ def _bic_order(effects, two) -> dict:
             "secondary_second_count": sum(rank2(r) == r["secondary"] for r in two)}
 
 
+def _alternative_order(effects, two, rule: str) -> dict | None:
+    """The same rows with a supported pair named in the order of ``rule`` (``"validate"`` or
+    ``"effect"``, recorded for every supported pair in ``order.alternatives`` since session 7:
+    exact, the order is a relabelling); None when no row records alternatives."""
+    rows = [r for r in effects if (r.get("order") or {}).get("alternatives")]
+    if not rows:
+        return None
+
+    def names(r):
+        o = r.get("order")
+        if o and o.get("alternatives"):
+            first, second = o["alternatives"][rule]["order"]
+            return first, second
+        return r["named"], r["rank2"]
+    return {"rule": rule,
+            "top1_correct": sum(names(r)[0] == r["expected"] for r in effects),
+            "top1_accuracy": sum(names(r)[0] == r["expected"] for r in effects) / max(len(effects), 1),
+            "secondary_second_count": sum(names(r)[1] == r["secondary"] for r in two),
+            "secondary_second": sum(names(r)[1] == r["secondary"] for r in two) / max(len(two), 1)}
+
+
 def summarise(rows) -> dict:
     not_sized = [r["scenario"] for r in rows if r.get("not_sized")]
     rows = [r for r in rows if not r.get("not_sized")]
@@ -115,6 +136,8 @@ def summarise(rows) -> dict:
         "n_ordered": sum(bool(r.get("order")) for r in rows),
         "not_sized": not_sized, "errors": [r["scenario"] for r in rows if r.get("error")],
         "bic_order": _bic_order(effects, two),
+        "validate_order": _alternative_order(effects, two, "validate"),
+        "effect_order": _alternative_order(effects, two, "effect"),
         "top1_accuracy": sum(r["named"] == r["expected"] for r in effects) / max(len(effects), 1),
         "top1_single": sum(r["named"] == r["expected"] for r in single) / max(len(single), 1),
         "null_false_positive_rate": sum(r["named"] is not None for r in nulls) / max(len(nulls), 1),

@@ -262,7 +262,8 @@ def _drop_rig_causes() -> dict:
         (Param("structure.compliance_m_n", 1e-8, 3e-6, log=True, unit="m/N"),
          Param("structure.damping_ratio", 0.005, 0.5, log=True),
          Param("structure.modal_mass_kg", 2.0, 250.0, log=True, unit="kg")),
-        _structure_overrides, seeds=_seed_structure, form="lumped mode, fitted modal mass")
+        _structure_overrides, seeds=_seed_structure, form="lumped mode, fitted modal mass",
+        element="structure")
     return causes
 
 

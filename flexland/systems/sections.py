@@ -176,17 +176,17 @@ def buffer_ground_causes() -> dict:
     """Cause id -> CauseModel for a system with the [buffer] and [ground] sections above."""
     return {
         "gas_polytropic_exponent": CauseModel(
-            (Param("buffer.polytropic_exponent", 1.0, 1.6),), direct_overrides),
+            (Param("buffer.polytropic_exponent", 1.0, 1.6),), direct_overrides, element="buffer"),
         "orifice_damping": CauseModel(
-            (Param("orifice_force_scale", 0.3, 3.0, log=True),), _orifice_overrides),
+            (Param("orifice_force_scale", 0.3, 3.0, log=True),), _orifice_overrides, element="buffer"),
         "seal_friction": CauseModel(
             (Param("buffer.seal_friction_n", 0.0, 8000.0, unit="N"),), direct_overrides,
-            seeds=_seed_seal_friction),
+            seeds=_seed_seal_friction, element="buffer"),
         "ground_compliance": CauseModel(
             (Param("ground.stiffness_n_m_r", 1e6, 1e10, log=True, unit="N/m^r"),
              Param("ground.exponent", 1.0, 2.5),
              Param("ground.max_damping_n_s_m", 1e3, 2e6, log=True, unit="N s/m")),
-            direct_overrides),
+            direct_overrides, element="ground"),
     }
 
 

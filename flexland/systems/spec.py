@@ -105,6 +105,9 @@ class CauseModel:
     seeds: Callable | None = None
     form: str = ""  # name of this model form (e.g. "constant exponent")
     forms: tuple = ()  # nested second-level forms (CauseModel each); BIC chooses among them
+    # the model element the cause changes (e.g. "buffer"): two causes of one element are
+    # separate terms of one force law (diagnose's "element" pair order); "" = unstated
+    element: str = ""
 
 
 ALIGN_ONSET, ALIGN_RECORD_START = "onset", "record_start"

@@ -153,6 +153,13 @@ def pair_part_effects(ev, pair_key, params: dict, cause_of, spec) -> dict:
     return out
 
 
+def shared_element(spec, a: str, b: str) -> str:
+    """The model element both causes change (``CauseModel.element``: two terms of one force
+    law, separately identifiable in a pair fit), or "" when they differ or one is unstated."""
+    ea, eb = (getattr(spec.causes.get(c), "element", "") for c in (a, b))
+    return ea if ea and ea == eb else ""
+
+
 def order_pair(by_bic: list, effects: dict) -> dict:
     """The naming order of a supported pair ``by_bic`` = [top by BIC, secondary]: the part
     with the larger own effect first; equal or unknown effects keep the BIC order. A

@@ -112,7 +112,7 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
              report: bool = True, iso: bool = False, partners: str = "all",
-             pair_order: str = "validate", route: bool = True) -> dict:
+             pair_order: str = "element", route: bool = True) -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
@@ -121,15 +121,18 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     in the single fits) or with the next N_COMBO_PARTNERS candidates of positive dBIC
     (``"top"``, the session-4 rule). The best pair names a secondary when it beats the top
     cause alone by ``MIN_DELTA_BIC`` and raises its validate gain by ``MIN_SECONDARY_GAIN``
-    (session 5b). A supported pair is named with the member of the larger single-fit validate
-    score first (``pair_order="validate"``, the session-5c default; a tie within ORDER_TIE keeps
-    the BIC order), in the BIC order (``"bic"``, session 5b) or in the order of each part's own
-    effect (:func:`compete.order_pair`, ``"effect"``, the session-5 rule, failed on its study)."""
+    (session 5b). A supported pair of two causes of one model element (two terms of the
+    buffer's force law) is named in the order of each part's own effect in the pair fit, any
+    other pair with the member of the larger single-fit validate score first
+    (``pair_order="element"``, the session-7 default); ``"validate"`` (session 5c: always the
+    validate score; a tie within ORDER_TIE keeps the BIC order), in the BIC order (``"bic"``, session 5b) or in the order of each part's own
+    effect (:func:`compete.order_pair`, ``"effect"``, the session-5 rule, failed on its study):
+    :func:`order_supported_pair`."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
-    if pair_order not in ("validate", "effect", "bic"):
-        raise UserInputError(f"pair_order {pair_order!r}: expected 'validate', 'effect' or 'bic'")
+    if pair_order not in ("element", "validate", "effect", "bic"):
+        raise UserInputError(f"pair_order {pair_order!r}: expected 'element', 'validate', 'effect' or 'bic'")
     camp = load_campaign(campaign_dir)
     if out_dir is not None:
         check_output_dir(out_dir)  # before the fits, not after them
@@ -245,17 +248,9 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     ext = ext_model if named else None
     order = None
     routed = bool(route_rec and route_rec["taken"])  # a routed pair keeps the BIC order
-    if pair_order == "validate" and named and not routed and len(ranking) > 1 and ranking[1].get("secondary"):
-        order = validate_order(ranking, ext_model)
-        _progress(f"pair order by validate score: {order['order']}", quiet)
-    if pair_order == "effect" and named and not routed and len(ranking) > 1 and ranking[1].get("secondary"):
-        # relabelling after the decision: each part's own effect in the pair fit
-        order = compete.order_pair([top["cause"], ranking[1]["cause"]], compete.pair_part_effects(
-            ev, top["key"] + ranking[1]["key"], ext_model["params"], _cause_of, spec))
-        compete.apply_order(ranking, order)
-        ranking[0]["extended_score"] = ext_model["score"]
-        _progress(f"pair order by own effect: {order['order']} (effects " + ", ".join(
-            f"{k} {v:.1f}" for k, v in order["effects"].items()) + ")", quiet)
+    if pair_order != "bic" and named and not routed and len(ranking) > 1 and ranking[1].get("secondary"):
+        order = order_supported_pair(pair_order, ranking, ext_model, ev, spec)
+        _progress(f"pair order ({order['rule']}): {order['order']}", quiet)
     first = ranking[0] if named else None
     sep = compete.separability(ev, ranking, spec, _cause_of, SEPARABLE_DELTA_BIC) if named else None
     doc = {
@@ -327,6 +322,31 @@ def secondary_decision(ranking: list, pairs) -> tuple:
     if top and len(ranking) > 1 and ranking[1].get("secondary"):
         ext = next(p for p in pairs if p["cause"] == top["cause"] + "+" + ranking[1]["cause"])
     return gate, ext
+
+
+def order_supported_pair(rule: str, ranking: list, ext_model: dict, ev, spec) -> dict:
+    """Relabel a supported pair (ranks 1-2, BIC order) after the naming decision (the extended
+    model and its gain are unchanged). ``rule``: ``"validate"`` (single-fit validate scores,
+    session 5c), ``"effect"`` (each part's own effect in the pair fit, session 5) or
+    ``"element"`` (session 7: the effect order when both causes change the same model element
+    (``CauseModel.element``, e.g. two terms of the buffer's force law), else the validate
+    order). Both orders are computed and recorded (``alternatives``), so that each rule's
+    outcome can be read from one diagnosis."""
+    a, b = ranking[0], ranking[1]
+    by_bic = [a["cause"], b["cause"]]
+    by_score = compete.order_by_score(by_bic, {a["cause"]: a["score"], b["cause"]: b["score"]}, ORDER_TIE)
+    by_effect = compete.order_pair(by_bic, compete.pair_part_effects(
+        ev, a["key"] + b["key"], ext_model["params"], _cause_of, spec))
+    element = compete.shared_element(spec, *by_bic)
+    chosen = {"validate": by_score, "effect": by_effect,
+              "element": by_effect if element else by_score}[rule]
+    order = dict(chosen, rule=rule, shared_element=element,
+                 alternatives={k: {"order": o["order"], "swapped": o["swapped"],
+                                   **({"effects": o["effects"]} if "effects" in o else {"scores": o["scores"]})}
+                               for k, o in (("validate", by_score), ("effect", by_effect))})
+    compete.apply_order(ranking, order)
+    ranking[0]["extended_score"] = ext_model["score"]
+    return order
 
 
 def validate_order(ranking: list, ext_model: dict) -> dict:
@@ -402,7 +422,8 @@ def _order_note(order) -> str:
         return (f"; order by single-fit validate score: {order['order'][0]} first ({a} {sa:.3f}, {b} {sb:.3f}; "
                 + ("swapped from the BIC order" if order["swapped"] else "as the BIC order") + ")")
     (a, ea), (b, eb) = order["effects"].items()
-    return (f"; order from the pair fit: {order['order'][0]} first by its own effect ({a} {ea:.1f}, "
+    same = (f"both change the {order['shared_element']}: " if order.get("shared_element") else "")
+    return (f"; order from the pair fit: {same}{order['order'][0]} first by its own effect ({a} {ea:.1f}, "
             f"{b} {eb:.1f} noise sigmas; " + ("swapped from the BIC order" if order["swapped"]
                                              else "as the BIC order") + ")")
 

@@ -157,11 +157,11 @@ def test_secondary_gate_drops_a_pair_that_fits_better_but_does_not_predict_bette
     assert dg.secondary_decision(ranking, None) == (None, ranking[0])
 
 
-def test_pair_order_default_is_validate():
+def test_pair_order_default_is_element():
     import inspect
 
     from flexland.validation.diagnose import diagnose
-    assert inspect.signature(diagnose).parameters["pair_order"].default == "validate"
+    assert inspect.signature(diagnose).parameters["pair_order"].default == "element"
     assert inspect.signature(diagnose).parameters["partners"].default == "all"
 
 
@@ -212,3 +212,67 @@ def test_order_calibration_reproduces_the_pre_registered_table():
     from benchmarks.diagnose_secondary import order_calibration
     tot = order_calibration()["total"]
     assert tot == {"n": 32, "bic": 25, "validate": 26, "bic_strict": 22, "validate_no_tie": 27}
+
+
+def test_element_order_uses_own_effects_within_one_force_law_and_validate_scores_across():
+    """Session 7 rule: a supported pair of two causes of one model element (two terms of the
+    buffer's force law) is ordered by each part's own effect in the pair fit; a pair across
+    elements (buffer / ground) keeps the validate order. Both orders are recorded."""
+    from flexland.systems.spec import CauseModel
+    from flexland.validation import diagnose as dg
+    ev = _fake_ev()
+    causes = {"A": _Cause("A", "a"), "B": _Cause("B", "b")}
+    # A leads by BIC and by validate score (0.70 vs 0.30), but B's own effect is 4x A's
+    params = {"a": 0.3, "b": 1.2}
+
+    def run(elements, rule):
+        spec = SimpleNamespace(causes={c: CauseModel(element=e) for c, e in zip("ABC", elements)})
+        ranking, pair = _ranked(top_score=0.70)
+        for e in ranking:
+            e["key"] = ((e["cause"], 0),)
+        _, ext = dg.secondary_decision(ranking, [dict(pair("B", 40.0, 0.9), params=params)])
+        old = dg._cause_of
+        dg._cause_of = lambda key, spec: causes[key[0][0]]
+        try:
+            order = dg.order_supported_pair(rule, ranking, ext, ev, spec)
+        finally:
+            dg._cause_of = old
+        return order, [e["cause"] for e in ranking]
+
+    order, names = run(("buffer", "buffer", "ground"), "element")
+    assert order["shared_element"] == "buffer" and order["from"] == "pair" and order["swapped"]
+    assert names[:2] == ["B", "A"]
+    assert order["alternatives"]["validate"]["order"] == ["A", "B"]
+    assert order["alternatives"]["effect"]["order"] == ["B", "A"]
+    assert "both change the buffer" in dg._order_note(order)
+    order, names = run(("buffer", "ground", "ground"), "element")
+    assert order["shared_element"] == "" and order["from"] == "validate" and not order["swapped"]
+    assert names[:2] == ["A", "B"]
+    order, names = run(("", "", ""), "element")  # elements unstated: the validate order
+    assert order["from"] == "validate" and names[:2] == ["A", "B"]
+    # the drop rig declares the buffer terms as one element, ground and structure apart
+    from flexland.systems.registry import get_system
+    from flexland.validation import compete as cp
+    spec = get_system("drop_rig")
+    assert cp.shared_element(spec, "gas_polytropic_exponent", "seal_friction") == "buffer"
+    assert cp.shared_element(spec, "orifice_damping", "gas_polytropic_exponent") == "buffer"
+    assert cp.shared_element(spec, "seal_friction", "ground_compliance") == ""
+    assert cp.shared_element(spec, "structural_flexibility", "ground_compliance") == ""
+
+
+def test_study_summary_reads_the_recorded_alternative_orders_exactly():
+    from benchmarks.diagnose_summary import summarise
+
+    def row(name, exp, sec, named, rank2, alts=None):
+        order = ({"by_bic": [named, rank2], "order": [named, rank2], "swapped": False,
+                  "alternatives": {k: {"order": v} for k, v in alts.items()}} if alts else None)
+        return {"scenario": name, "expected": exp, "secondary": sec, "named": named, "rank2": rank2,
+                "named_secondary": rank2 if alts else None, "order": order, "gain": 0.9,
+                "wall_s": 1.0, "snr_weakest_run": 6.0, "form": "", "sizing": None}
+    rows = [row("a", "gas", "seal", "gas", "seal", {"validate": ["seal", "gas"], "effect": ["gas", "seal"]}),
+            row("b", "orifice", "gas", "orifice", "gas", {"validate": ["orifice", "gas"], "effect": ["gas", "orifice"]}),
+            row("c", "seal", None, "seal", "ground")]
+    s = summarise(rows)
+    assert s["validate_order"]["top1_correct"] == 2 and s["validate_order"]["secondary_second_count"] == 1
+    assert s["effect_order"]["top1_correct"] == 2 and s["effect_order"]["secondary_second_count"] == 1
+    assert summarise([rows[2]])["validate_order"] is None
