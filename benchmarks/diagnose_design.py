@@ -22,7 +22,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchmarks.bench_diagnose import NULL_CSEED, RECORD_S, SINGLE_CSEED, TWO_CSEED, make_scenario, run_campaign
+from benchmarks.bench_diagnose import (
+    NULL_CSEED,
+    RECORD_S,
+    SINGLE_CSEED,
+    TWO_CSEED,
+    make_scenario,
+    run_campaign,
+)
 
 
 def parse_spec(text: str) -> tuple:
