@@ -46,7 +46,7 @@ def main():
         else:
             c = spec.split(":")[2] if spec.count(":") == 2 else "structural_flexibility"
             sp = ("single", c, s, SINGLE_CSEED + 10 * s + CAUSE_IDS.index(c))
-        scn, seed, sizing = make_scenario(sp)
+        scn, seed, _sizing = make_scenario(sp)
         d = build(scn, Path(tmp) / scn.name, seed, 3, RECORD_S)
         doc = diagnose(d, None, workers=2, report=False, quiet=True)
         rec = {"scenario": scn.name, "truth": scn.truth, "named": doc["cause"], "secondary": doc.get("secondary")}
