@@ -45,10 +45,11 @@ CALIBRATION_SEEDS = tuple(range(100, 130))
 # 100-129). Session 5c: scenario 500-505 / 500-515 / 500-529 -> campaign 6000-6054 / 1100-1115 /
 # 2500-2529 (the two-effect offset moved from 500 to 600: 500 + 500.. would reuse session 4's 1000-1015).
 # Session 6: scenario 600-605 / 600-615 / 600-629 -> campaign 7000-7054 / 1200-1215 / 2600-2629.
-# Session 7: scenario 700-705 / 700-715 / 700-729 -> campaign 8000-8054 / 1300-1315 / 2700-2729
-STUDY_SINGLE_SEEDS = tuple(range(700, 706))  # x 5 causes
-STUDY_TWO_SEEDS = tuple(range(700, 716))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
-STUDY_NULL_SEEDS = tuple(range(700, 730))
+# Session 7: scenario 700-705 / 700-715 / 700-729 -> campaign 8000-8054 / 1300-1315 / 2700-2729.
+# Session 8: scenario 800-805 / 800-815 / 800-829 -> campaign 9000-9054 / 1400-1415 / 2800-2829
+STUDY_SINGLE_SEEDS = tuple(range(800, 806))  # x 5 causes
+STUDY_TWO_SEEDS = tuple(range(800, 816))  # pairs cycle over 8 (scenarios.TWO_EFFECT_PAIRS): 2 each
+STUDY_NULL_SEEDS = tuple(range(800, 830))
 SINGLE_CSEED, TWO_CSEED, NULL_CSEED = 1000, 600, 2000  # campaign seed offsets (+10s+i / +s / +s)
 RESULTS = Path(__file__).parent / "results"
 STUDY_CONCURRENT = 3  # campaigns diagnosed at a time (1 fit process each) on 2 shared cores
@@ -102,8 +103,12 @@ def run_campaign(scn, seed: int, tmp, n_runs: int = N_RUNS, record_s: float = RE
             "top": rk[0]["cause"] if rk else None,
             "causes": [{"cause": e["cause"], "form": e.get("form"), "delta_bic": e["delta_bic"],
                         "score": e["score"], "extended_score": e.get("extended_score", e["score"]),
-                        "secondary": bool(e.get("secondary")), "vetoed": bool(e.get("vetoed_by"))}
+                        "secondary": bool(e.get("secondary")), "vetoed": bool(e.get("vetoed_by")),
+                        "mode_frequency_hz": e.get("mode_frequency_hz"), "above_band": bool(e.get("above_band"))}
                        for e in rk],
+            "pairs_band": [{"cause": p["cause"], "delta_bic": p["delta_bic"], "score": p["score"],
+                            "mode_frequency_hz": p["mode_frequency_hz"], "above_band": bool(p.get("above_band"))}
+                           for p in doc["pairs"] if p.get("mode_frequency_hz")],
             "artefact": ({"delta_bic": doc["artefacts"][0]["delta_bic"], "score": doc["artefacts"][0]["score"]}
                          if doc["artefacts"] else None),
             "extended_model": doc.get("extended_model"),

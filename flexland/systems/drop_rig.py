@@ -233,6 +233,14 @@ def _seed_structure(features: dict, case) -> list:
     return out
 
 
+def _structure_frequency_hz(case, values: dict) -> float:
+    """Frequency of the fitted lumped leg mode (the seeds' definition: series stiffness
+    1/compliance against m_red = m_s M / (m_s + M), M the case's carriage mass)."""
+    ms, c = values["structure.modal_mass_kg"], values["structure.compliance_m_n"]
+    m_red = ms * case.carriage.mass_kg / (ms + case.carriage.mass_kg)
+    return float(np.sqrt(1.0 / (c * m_red)) / (2.0 * np.pi))
+
+
 def _structure_overrides(case, values: dict) -> dict:
     """The modal mass is part of the carriage's mass (the vehicle share is weighed whole):
     the carriage keeps M - m_s, so the total mass moving stays the case's."""
@@ -263,7 +271,7 @@ def _drop_rig_causes() -> dict:
          Param("structure.damping_ratio", 0.005, 0.5, log=True),
          Param("structure.modal_mass_kg", 2.0, 250.0, log=True, unit="kg")),
         _structure_overrides, seeds=_seed_structure, form="lumped mode, fitted modal mass",
-        element="structure")
+        element="structure", mode_frequency_hz=_structure_frequency_hz)
     return causes
 
 

@@ -108,6 +108,9 @@ class CauseModel:
     # the model element the cause changes (e.g. "buffer"): two causes of one element are
     # separate terms of one force law (diagnose's "element" pair order); "" = unstated
     element: str = ""
+    # (case, fitted values) -> frequency of the mode the cause adds [Hz], or None: a fit above
+    # the analysis band is not named (flexland/validation/band.py)
+    mode_frequency_hz: Callable | None = None
 
 
 ALIGN_ONSET, ALIGN_RECORD_START = "onset", "record_start"

@@ -38,7 +38,7 @@ from flexland.validation.campaign import load_campaign
 from flexland.validation.causes import applicable_causes, cause_for, cause_from_key, not_applicable
 from flexland.validation.report import write_report
 from flexland.validation.signatures import signature_features  # noqa: F401 (public here too)
-from flexland.validation import compete, pair_route
+from flexland.validation import band, compete, pair_route
 
 # Decision thresholds, frozen from the null study (docs/diagnosis.md, THRESHOLDS_FROM)
 MIN_DELTA_BIC = 10.0  # dBIC of the best cause over the baseline
@@ -112,7 +112,7 @@ def _evidence(cause, entry: dict, features: dict) -> str:
 
 def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: bool = False,
              report: bool = True, iso: bool = False, partners: str = "all",
-             pair_order: str = "element", route: bool = True) -> dict:
+             pair_order: str = "element", route: bool = True, band_rule: bool = True) -> dict:
     """Diagnose a campaign; write ``diagnosis.json`` (and ``report.md`` + figures) to
     ``out_dir`` when given. ``causes``: restrict to these cause ids; ``iso``: ISO/TS 18571
     ratings of the held-out runs in the report (costly: ~2 s per channel and run).
@@ -127,7 +127,9 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
     (``pair_order="element"``, the session-7 default); ``"validate"`` (session 5c: always the
     validate score; a tie within ORDER_TIE keeps the BIC order), in the BIC order (``"bic"``, session 5b) or in the order of each part's own
     effect (:func:`compete.order_pair`, ``"effect"``, the session-5 rule, failed on its study):
-    :func:`order_supported_pair`."""
+    :func:`order_supported_pair`. ``band_rule``: a cause whose fitted mode lies above the
+    analysis low-pass is not named, as top cause, secondary or route cause
+    (:mod:`flexland.validation.band`, session 8; False = the session-7 rule)."""
     t_start = time.perf_counter()
     if partners not in ("top", "all"):
         raise UserInputError(f"partners {partners!r}: expected 'top' or 'all'")
@@ -196,9 +198,13 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         ic = (n, n_eff, sigma2, bic0, aic0, base, base_val)
         fits = [_entry(r, ic) for r in results]
         ranking = compete.choose_forms(fits)
+        case0 = ev.base_case(camp.by_role("calibrate")[0]) if band_rule else None
+        if band_rule:
+            band.mark(ranking, spec, case0, settings.lowpass_hz)
         for e in ranking:
             e["evidence"] = _evidence(cause_for(e["cause"], spec), e, feats)
-            e["eligible"] = bool(e["delta_bic"] > MIN_DELTA_BIC and e["score"] >= MIN_GAIN)
+            e["eligible"] = bool(e["delta_bic"] > MIN_DELTA_BIC and e["score"] >= MIN_GAIN
+                                 and not e.get("above_band"))
         # causes that pass both tests first, then by calibrate evidence (BIC penalises parameters)
         ranking.sort(key=lambda e: (not e["eligible"], -e["delta_bic"]))
         top = ranking[0] if ranking else None
@@ -214,6 +220,8 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             jobs = [(top["key"] + p["key"], [top["unit_params"] + p["unit_params"]]) for p in chosen]
             _progress(f"two-cause fits: {', '.join(top['cause'] + '+' + p['cause'] for p in chosen)}", quiet)
             pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)]
+            if band_rule:
+                band.mark(pairs, spec, case0, settings.lowpass_hz)
         alt = pair_route.route_cause(ranking, MIN_DELTA_BIC) if route and pairs is not None else None
         alt_pairs = None
         if alt is not None:  # session 6: the best single cause by dBIC, ineligible, gets its pairs too
@@ -222,14 +230,16 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             jobs = [(alt["key"] + p["key"], [alt["unit_params"] + p["unit_params"]]) for p in others]
             _progress(f"pair route: {', '.join(alt['cause'] + '+' + p['cause'] for p in others)}", quiet)
             alt_pairs = [_entry(r, ic) for r in run_fits(jobs, max_nfev=COMBO_MAX_NFEV)] if jobs else []
+            if band_rule:
+                band.mark(alt_pairs, spec, case0, settings.lowpass_hz)
     finally:
         if pool is not None:
             pool.shutdown()
-    secondary_gate, ext_model = secondary_decision(ranking, pairs)
+    secondary_gate, ext_model = secondary_decision(ranking, band.in_band(pairs))
     route_rec = None
     if alt is not None:
         new, route_rec, gate_b = pair_route.decide(
-            ranking, ext_model, alt, alt_pairs, min_delta_bic=MIN_DELTA_BIC, min_gain=MIN_GAIN,
+            ranking, ext_model, alt, band.in_band(alt_pairs), min_delta_bic=MIN_DELTA_BIC, min_gain=MIN_GAIN,
             min_secondary_gain=MIN_SECONDARY_GAIN)
         _progress(f"pair route: {route_rec['why']}", quiet)
         if new is not None:
@@ -280,13 +290,14 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
                      "artefact_margin": ARTEFACT_MARGIN, "thresholds_from": THRESHOLDS_FROM,
                      "min_secondary_gain": MIN_SECONDARY_GAIN, "secondary_gain_from": SECONDARY_GAIN_FROM,
                      "secondary_gate": secondary_gate, "pair_order": pair_order,
-                     "pair_route": route_rec, "route": route,
+                     "pair_route": route_rec, "route": route, "band_rule": band_rule,
+                     "analysis_lowpass_hz": settings.lowpass_hz,
                      "n_residuals": n, "autocorrelation_samples": tau, "n_effective": n_eff,
                      "criterion": ("eligible (dBIC and score) first, then dBIC; score = reduction of the "
                                    + ("validate" if has_val else "calibrate") + " error"),
                      "reason": _reason(ranking[0] if order and order["swapped"] else top, named, art)
                      + _order_note(order) + pair_route.note(route_rec if named else None)
-                     + _gate_note(secondary_gate, named)},
+                     + _gate_note(secondary_gate, named) + band.note(ranking, settings.lowpass_hz)},
         "nuisance": {"offsets_s": {**base.offsets_s, **(base_val.offsets_s if base_val else {})},
                      "gains": base.gains, "noise": ev.noise_estimates(),
                      "note": "touchdown instant in data time per run, gauge gain per channel "

@@ -31,7 +31,10 @@ def route_cause(ranking: list, min_delta_bic: float) -> dict | None:
     if len(ranking) < 2:
         return None
     top = ranking[0]
-    best = max(ranking, key=lambda e: e["delta_bic"])
+    cands = [e for e in ranking if not e.get("above_band")]  # band rule: never a route cause
+    if not cands:
+        return None
+    best = max(cands, key=lambda e: e["delta_bic"])
     if best is top or best["eligible"] or best["delta_bic"] <= min_delta_bic:
         return None
     return best
