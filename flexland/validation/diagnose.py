@@ -248,7 +248,7 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
         pairs = pairs + alt_pairs
     if top:
         top["extended_score"] = ext_model["score"]
-        top["eligible"] = bool(top["delta_bic"] > MIN_DELTA_BIC and ext_model["score"] >= MIN_GAIN)
+        top["eligible"] = extended_eligible(top, ext_model)
     named = bool(top and top["eligible"])
     art = _score_artefact(artefact, n, n_eff, sigma2, bic0, aic0, base, base_val)
     if named and art and (art["delta_bic"] >= ext_model["delta_bic"]
@@ -320,6 +320,14 @@ def diagnose(campaign_dir, out_dir=None, workers: int = 2, causes=None, quiet: b
             doc["metrics"] = write_report(out, camp, ev, doc, base, base_val, iso=iso)
         write_json(out / "diagnosis.json", doc)
     return doc
+
+
+def extended_eligible(top: dict, ext_model: dict) -> bool:
+    """May the top cause be named on its extended model: dBIC > MIN_DELTA_BIC, the extended
+    model's validate score >= MIN_GAIN, and (band rule) no fitted mode above the analysis band
+    (before session 8's fix this recheck left the band out: one null of its study was named)."""
+    return bool(top["delta_bic"] > MIN_DELTA_BIC and ext_model["score"] >= MIN_GAIN
+                and not top.get("above_band") and not ext_model.get("above_band"))
 
 
 def secondary_decision(ranking: list, pairs) -> tuple:
@@ -451,6 +459,8 @@ def _reason(top, named: bool, art=None) -> str:
                 f"by {100 * top.get('extended_score', top['score']):.0f} % with dBIC {top['delta_bic']:.0f}")
     if top["delta_bic"] <= MIN_DELTA_BIC:
         return f"best cause {top['cause']}: dBIC {top['delta_bic']:.1f} <= {MIN_DELTA_BIC:g} (noise explains it)"
+    if top.get("above_band"):
+        return f"best cause {top['cause']}: its fitted mode lies above the analysis band (below)"
     return (f"best cause {top['cause']}: error reduction {100 * top.get('extended_score', top['score']):.0f} % < "
             f"{100 * MIN_GAIN:.0f} %")
 

@@ -59,3 +59,15 @@ def test_an_above_band_cause_is_never_the_route_cause():
     assert pair_route.route_cause([top, stiff, seal], 10.0) is seal
     stiff["above_band"] = False  # the session-7 behaviour: the largest dBIC is the route cause
     assert pair_route.route_cause([top, stiff, seal], 10.0) is stiff
+
+
+def test_an_above_band_top_cause_stays_unnamed_on_its_extended_model():
+    """The recheck on the extended model keeps the band rule (the session-8 study's one null
+    false positive, null_gain_s829, came from a recheck that left it out)."""
+    from flexland.validation.diagnose import MIN_DELTA_BIC, MIN_GAIN, extended_eligible
+    stiff = {"cause": "structural_flexibility", "delta_bic": 29.0, "score": 0.62, "above_band": True}
+    assert not extended_eligible(stiff, stiff)
+    ok = {"cause": "seal_friction", "delta_bic": MIN_DELTA_BIC + 1, "score": MIN_GAIN}
+    assert extended_eligible(ok, ok)
+    assert not extended_eligible(ok, {"score": MIN_GAIN, "above_band": True})
+    assert not extended_eligible(ok, {"score": MIN_GAIN - 0.01})
