@@ -353,7 +353,7 @@ def order_supported_pair(rule: str, ranking: list, ext_model: dict, ev, spec) ->
     outcome can be read from one diagnosis."""
     a, b = ranking[0], ranking[1]
     by_bic = [a["cause"], b["cause"]]
-    by_score = compete.order_by_score(by_bic, {a["cause"]: a["score"], b["cause"]: b["score"]}, ORDER_TIE)
+    by_score = _score_order(a, b)
     by_effect = compete.order_pair(by_bic, compete.pair_part_effects(
         ev, a["key"] + b["key"], ext_model["params"], _cause_of, spec))
     element = compete.shared_element(spec, *by_bic)
@@ -368,13 +368,17 @@ def order_supported_pair(rule: str, ranking: list, ext_model: dict, ev, spec) ->
     return order
 
 
+def _score_order(a: dict, b: dict) -> dict:
+    """The validate-score order of ranks 1-2 (:func:`compete.order_by_score`, tie ORDER_TIE)."""
+    return compete.order_by_score([a["cause"], b["cause"]], {a["cause"]: a["score"], b["cause"]: b["score"]},
+                                  ORDER_TIE)
+
+
 def validate_order(ranking: list, ext_model: dict) -> dict:
     """Relabel a supported pair (ranks 1-2, BIC order) by the members' single-fit validate
     scores (:func:`compete.order_by_score`, tie ORDER_TIE); the naming decision, the extended
     model and its gain are made before and unchanged."""
-    a, b = ranking[0], ranking[1]
-    order = compete.order_by_score([a["cause"], b["cause"]], {a["cause"]: a["score"], b["cause"]: b["score"]},
-                                   ORDER_TIE)
+    order = _score_order(ranking[0], ranking[1])
     compete.apply_order(ranking, order)
     ranking[0]["extended_score"] = ext_model["score"]
     return order
